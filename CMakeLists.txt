@@ -25,6 +25,7 @@ find_package(tomlplusplus 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(LibCSV REQUIRED)
 find_package(Threads REQUIRED)
+find_package(MPI REQUIRED COMPONENTS CXX)  # campaigns under mpirun (src/pipeline/mpi_executor.cpp only)
 
 include(AugerHelpers)
 
