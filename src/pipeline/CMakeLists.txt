@@ -9,3 +9,7 @@ if(TARGET auger_pipeline)
                                                   AUGER_VERSION_STRING="${PROJECT_VERSION}")
   endif()
 endif()
+# The MPI executor (src/pipeline/mpi_executor.cpp is the only file including mpi.h).
+if(TARGET auger_pipeline AND TARGET MPI::MPI_CXX)
+  target_link_libraries(auger_pipeline PRIVATE MPI::MPI_CXX)
+endif()
