@@ -1,6 +1,8 @@
 #pragma once
 // Simple walls: infinite plane, finite rectangle (a scraper blade when it moves), tube (inside or outside of a
-// finite cylinder, optionally rotating about its axis).
+// finite cylinder, optionally rotating about its axis), annulus/disc, cone frustum (hopper), box (container or
+// solid obstacle).
+#include <array>
 #include <string>
 #include <vector>
 
@@ -53,6 +55,78 @@ class CylinderWall final : public Wall {
   double radius_, axial_min_, axial_max_;
   bool inside_;
   double omega_;
+};
+
+/// Two-sided flat ring (annulus) of inner radius `inner_radius_m` >= 0 and outer radius > inner around `centre`,
+/// in the plane with unit `normal`; inner radius 0 is a disc. Translates at a constant `velocity` (centre at
+/// time t: centre + velocity·t) and spins at `angular_velocity_rad_s` about the normal through its centre
+/// (surface velocity velocity + ω·normal × r). The closest point is exact on the faces and on both rims.
+class AnnulusWall final : public Wall {
+ public:
+  AnnulusWall(const Vec3& centre, const Vec3& normal, double inner_radius_m, double outer_radius_m, int material,
+              const Vec3& velocity = {}, double angular_velocity_rad_s = 0.0);
+  void set_time(double time_s) override;
+  Vec3 angular_velocity_rad_s() const override { return normal_ * omega_; }
+  void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
+  std::string describe() const override;
+
+ private:
+  Vec3 centre0_, centre_, normal_, in_plane_, velocity_;
+  double inner_, outer_, omega_;
+};
+
+/// Lateral surface of a truncated cone (frustum), the hopper shape, without caps (add AnnulusWall discs). The
+/// small end (radius `small_radius_m` >= 0; 0 = a sharp apex) is centred at `axis_point`; the surface widens
+/// along the unit `axis` with half-angle `half_angle_rad` in (0, π/2) up to `large_radius_m` > small radius, at
+/// axial distance (large − small)/tan(half-angle). `inside` = true: a hopper holding the particles (normal
+/// points towards the axis); false: a conical insert seen from outside. Rotates at `angular_velocity_rad_s`
+/// about the axis. One-sided: a centre on the far side of the surface is reported (negative distance) only
+/// while its projection falls between the rims; the rims themselves are exact closest points.
+class ConeWall final : public Wall {
+ public:
+  ConeWall(const Vec3& axis_point, const Vec3& axis, double half_angle_rad, double small_radius_m,
+           double large_radius_m, bool inside, int material, double angular_velocity_rad_s = 0.0);
+  Vec3 angular_velocity_rad_s() const override { return axis_ * omega_; }
+  void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
+  std::string describe() const override;
+  /// Axial distance between the small and the large rim [m].
+  double length_m() const noexcept { return length_; }
+
+ private:
+  Vec3 axis_point_, axis_, in_plane_;
+  double half_angle_, small_radius_, large_radius_, length_;
+  bool inside_;
+  double omega_;
+};
+
+/// Box of half-extents `half_extents_m` (all > 0) along the orthonormal axes (u, v, u × v) through `centre`
+/// (u is `u_axis`; v is `v_axis` with its u part removed; give (1,0,0), (0,1,0) for an axis-aligned box).
+/// `inside` = true: a container; each present face is a separate contact (patch = face index 0..5 for
+/// −u, +u, −v, +v, −w, +w), so a sphere in a corner touches three faces. `faces` is a bit mask of the faces
+/// present (bit k = face k; default all six, e.g. 0b011111 is a box open at +w). `inside` = false: a solid
+/// obstacle (all faces), exact closest point on faces, edges and corners (patch 0).
+/// The box translates at `velocity` and rotates about its (moving) centre at the constant angular velocity
+/// `angular_velocity_rad_s` (axes at time t: rotated by |ω|t about ω̂); surface velocity v + ω × r.
+class BoxWall final : public Wall {
+ public:
+  static constexpr unsigned all_faces = 0b111111u;
+  BoxWall(const Vec3& centre, const Vec3& u_axis, const Vec3& v_axis, const Vec3& half_extents_m, bool inside,
+          int material, unsigned faces = all_faces, const Vec3& velocity = {},
+          const Vec3& angular_velocity_rad_s = {});
+  void set_time(double time_s) override;
+  Vec3 angular_velocity_rad_s() const override { return omega_; }
+  void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
+  std::string describe() const override;
+  /// Current centre and axes (after set_time).
+  const Vec3& centre() const noexcept { return centre_; }
+  const std::array<Vec3, 3>& axes() const noexcept { return axes_; }
+
+ private:
+  Vec3 centre0_, centre_;
+  std::array<Vec3, 3> axes0_, axes_;
+  Vec3 half_, velocity_, omega_;
+  bool inside_;
+  unsigned faces_;
 };
 
 }  // namespace auger::dem
