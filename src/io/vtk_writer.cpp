@@ -1,9 +1,10 @@
-// The one translation unit of auger that includes VTK.
+// VTK XML input and output (with src/io/vtk_render.cpp one of the two translation units that include VTK).
 #include "auger/io/vtk_writer.hpp"
 
 #include <unistd.h>
 #include <vtkCellArray.h>
 #include <vtkDoubleArray.h>
+#include <vtkIdList.h>
 #include <vtkIdTypeArray.h>
 #include <vtkNew.h>
 #include <vtkPointData.h>
@@ -142,6 +143,37 @@ VtpContents read_vtp(const fs::path& path) {
   }
   c.n_triangles = static_cast<std::size_t>(poly->GetNumberOfPolys());
   return c;
+}
+
+VtpTriangles read_triangles_vtp(const fs::path& path) {
+  if (!fs::exists(path)) throw IoError("VTK file '" + path.string() + "' does not exist");
+  vtkNew<vtkXMLPolyDataReader> r;
+  r->SetFileName(path.c_str());
+  r->Update();
+  vtkPolyData* poly = r->GetOutput();
+  if (!poly || r->GetErrorCode() != 0) throw IoError("cannot read VTK file '" + path.string() + "'");
+  VtpTriangles t;
+  const vtkIdType n = poly->GetNumberOfPoints();
+  t.xyz.resize(static_cast<std::size_t>(3 * n));
+  for (vtkIdType i = 0; i < n; ++i) poly->GetPoint(i, &t.xyz[static_cast<std::size_t>(3 * i)]);
+  vtkCellArray* polys = poly->GetPolys();
+  if (polys == nullptr) return t;
+  t.triangles.reserve(static_cast<std::size_t>(polys->GetNumberOfCells()));
+  vtkNew<vtkIdList> ids;
+  for (polys->InitTraversal(); polys->GetNextCell(ids) != 0;) {
+    if (ids->GetNumberOfIds() != 3)
+      throw IoError("VTK file '" + path.string() + "' holds a polygon with " + std::to_string(ids->GetNumberOfIds()) +
+                    " vertices; only triangles are read (write it with write_triangles_vtp)");
+    std::array<std::size_t, 3> tri{};
+    for (int k = 0; k < 3; ++k) {
+      const vtkIdType id = ids->GetId(k);
+      if (id < 0 || id >= n) throw IoError("VTK file '" + path.string() + "' refers to vertex " + std::to_string(id) +
+                                           " of " + std::to_string(n));
+      tri[static_cast<std::size_t>(k)] = static_cast<std::size_t>(id);
+    }
+    t.triangles.push_back(tri);
+  }
+  return t;
 }
 
 }  // namespace auger::io

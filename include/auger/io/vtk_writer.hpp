@@ -40,4 +40,12 @@ struct VtpContents {
 };
 VtpContents read_vtp(const std::filesystem::path& path);
 
+/// Reads back the vertices and triangles of a .vtp written by write_triangles_vtp (polygons that are not triangles
+/// are refused with IoError).
+struct VtpTriangles {
+  std::vector<double> xyz;  ///< xyz interleaved
+  std::vector<std::array<std::size_t, 3>> triangles;
+};
+VtpTriangles read_triangles_vtp(const std::filesystem::path& path);
+
 }  // namespace auger::io
