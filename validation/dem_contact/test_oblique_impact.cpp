@@ -49,3 +49,288 @@ TEST(ObliqueImpact, GrossSlidingImpulseRatioIsTheFrictionCoefficient) {
     EXPECT_NEAR(spin * radius, 5.0 * mu * v_n, 5e-3 * 5.0 * mu * v_n);
   }
 }
+
+// ------------------------------------------------------------------------------------------------------------
+// The whole tangential-rebound curve of an elastic oblique impact (Hertz + Mindlin with history, no damping,
+// e = 1) against the Maw, Barber & Fawcett (1976, Wear 38: 101–114) theory in the normalised form of Thornton,
+// Cummins & Cleary (2011, Powder Technol. 210: 189–197) and Di Renzo & Di Maio (2004, Chem. Eng. Sci. 59: 525):
+//   Ψ₁ = 2(1−ν)/(2−ν) · v_c/(μ v_n)  (incidence),   Ψ₂ = 2(1−ν)/(2−ν) · v_c'/(μ v_n)  (reflection),
+// v_c, v_c' the tangential velocity of the contact point before and after, v_n the normal approach speed.
+// Gross sliding (Ψ₁ >= 4χ − 1, χ = (1−ν)/(2−ν)·(1 + mR²/I) = 3.5(1−ν)/(2−ν) for a solid sphere): Ψ₂ = Ψ₁ − 4χ
+// exactly. Micro-slip (Ψ₁ < 4χ − 1): MBF solved the Mindlin–Deresiewicz partial-slip problem numerically; the
+// reference here solves the same problem with the method of dimensionality reduction (Popov & Heß 2015,
+// "Method of Dimensionality Reduction in Contact Mechanics and Friction", Springer, ch. 7), which reproduces
+// Mindlin–Deresiewicz exactly for any loading history: a row of independent springs at x with normal
+// compression δ − x²/R* (stiffness E*Δx) and tangential stiffness 4G*Δx (G* the Mindlin mixing of this code),
+// each sticking until its shear reaches μ times its own normal force, reset when it leaves contact.
+#include <algorithm>
+#include <numbers>
+#include <vector>
+
+#include "auger/dem/contact_laws.hpp"
+
+namespace {
+
+struct ImpactCase {
+  double r_eff_m, m_normal_kg, m_tangential_kg;  // 1/m_t = Σ (1/m_k + R_k²/I_k)
+  double e_eff_pa, g_eff_pa, friction;
+  double v_n, v_c;  // approach speed, contact-point tangential speed [m/s]
+};
+
+/// Tangential laws of the reduced (one contact, fixed normal) impact model.
+enum class ReducedLaw {
+  mdr,                   ///< Mindlin–Deresiewicz via MDR springs: the MBF theory
+  total_spring,          ///< F_t = −8G*a·ξ, ξ the accumulated displacement, Coulomb cap: the engine's Mindlin slot
+  incremental_rescaled,  ///< ΔF_t = −8G*a·Δξ, F_t scaled by a/a_old while a shrinks, Coulomb cap (Thornton et al.
+                         ///< 2011's recommendation; LAMMPS `mindlin_rescale`)
+};
+
+/// Tangential contact-point velocity after the impact, from an independent time integration of the reduced
+/// model (normal: Hertz; tangential: `law`); kick–drift–kick with 20,000 steps per contact.
+double reduced_rebound_contact_velocity(const ImpactCase& c, ReducedLaw law) {
+  const double delta_max =
+      std::pow(15.0 * c.m_normal_kg * c.v_n * c.v_n / (16.0 * c.e_eff_pa * std::sqrt(c.r_eff_m)), 0.4);
+  const double a_max = std::sqrt(c.r_eff_m * delta_max);
+  const int n = 3000;
+  const double dx = 1.02 * a_max / n;
+  const double g_mdr = 4.0 * c.g_eff_pa;  // MDR tangential modulus: 2a·4G* = 8G*a, the Mindlin stiffness
+  std::vector<double> shear(n, 0.0);     // MDR tangential spring displacements [m]
+  const double t_c = hertz_contact_duration(c.m_normal_kg, c.r_eff_m, c.e_eff_pa, c.v_n);
+  const double dt = t_c / 20000.0;
+  double delta = 0.0, v_n = c.v_n, v_c = c.v_c, f_n = 0.0, f_t = 0.0, xi = 0.0, a_old = 0.0;
+  for (int step = 0; step < 200000; ++step) {
+    v_n -= 0.5 * dt * f_n / c.m_normal_kg;
+    v_c += 0.5 * dt * f_t / c.m_tangential_kg;
+    delta += v_n * dt;
+    f_n = delta > 0.0 ? hertz_force(delta, c.r_eff_m, c.e_eff_pa) : 0.0;
+    const double a = delta > 0.0 ? std::sqrt(c.r_eff_m * delta) : 0.0;
+    const double k_t = 8.0 * c.g_eff_pa * a, cap = c.friction * f_n;
+    if (law == ReducedLaw::mdr) {
+      double sum = 0.0;
+      for (int i = 0; i < n; ++i) {
+        const double x = (i + 0.5) * dx;
+        const double compression = delta - x * x / c.r_eff_m;
+        if (compression <= 0.0) {
+          shear[i] = 0.0;
+          continue;
+        }
+        const double limit = c.friction * c.e_eff_pa * compression / g_mdr;
+        shear[i] = std::clamp(shear[i] + v_c * dt, -limit, limit);
+        sum += shear[i];
+      }
+      f_t = -2.0 * g_mdr * dx * sum;
+    } else if (law == ReducedLaw::total_spring) {
+      xi += v_c * dt;
+      f_t = -k_t * xi;
+      if (std::abs(f_t) > cap) {
+        f_t = std::copysign(cap, f_t);
+        xi = k_t > 0.0 ? -f_t / k_t : 0.0;
+      }
+    } else {
+      if (a < a_old) f_t *= a / a_old;
+      f_t -= k_t * v_c * dt;
+      f_t = std::clamp(f_t, -cap, cap);
+    }
+    a_old = a;
+    v_n -= 0.5 * dt * f_n / c.m_normal_kg;
+    v_c += 0.5 * dt * f_t / c.m_tangential_kg;
+    if (delta < 0.0 && v_n < 0.0) return v_c;
+  }
+  ADD_FAILURE() << "reduced impact did not separate";
+  return 0.0;
+}
+
+struct EngineResult {
+  double v_c_after, v_n_after;
+};
+
+/// The engine's sphere–wall (two_spheres = false) or sphere–sphere impact; returns v_c' (measured with the
+/// rigid radius R, after separation) and the rebound normal speed.
+EngineResult engine_impact(bool two_spheres, double radius, const Material& material, double mu, double v_n,
+                           double v_c) {
+  SimulationSettings s;
+  s.box = Box{{-0.05, -0.05, -0.05}, {0.05, 0.05, 0.05}, {false, false, false}};
+  s.gravity_m_s2 = {0, 0, 0};
+  s.model.damping = DampingLaw::none;
+  s.model.tangential = TangentialLaw::mindlin;
+  const double mass = material.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
+  const double e_eff = effective_youngs_modulus(material.youngs_modulus_pa, material.poisson_ratio,
+                                                material.youngs_modulus_pa, material.poisson_ratio);
+  const double r_eff = two_spheres ? radius / 2 : radius;
+  const double m_eff = two_spheres ? mass / 2 : mass;
+  s.time_step_s = hertz_contact_duration(m_eff, r_eff, e_eff, v_n) / 4000.0;
+  Simulation sim(s);
+  const int m = sim.add_material(material);
+  InteractionProperties props;
+  props.restitution = 1.0;
+  props.friction = mu;
+  sim.set_interaction(m, m, props);
+  const double gap = 1e-5 * radius;  // a short approach: about 1 % of the contact time at these speeds
+  if (two_spheres) {
+    // Upper sphere moves down and along +x, lower one the opposite way: relative v_n and v_c as requested.
+    // Started offset by the tangential travel before touching, so that they meet head-on (normal along z).
+    const double shift = 0.5 * v_c * (2.0 * gap / v_n);
+    sim.add_particle({-shift, 0, radius + gap}, {0.5 * v_c, 0, -0.5 * v_n}, radius, m);
+    sim.add_particle({shift, 0, -radius - gap}, {-0.5 * v_c, 0, 0.5 * v_n}, radius, m);
+  } else {
+    sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, m));
+    sim.add_particle({0, 0, radius + gap}, {v_c, 0, -v_n}, radius, m);
+  }
+  sim.initialize();
+  bool touched = false;
+  for (int step = 0; step < 2000000; ++step) {
+    sim.step();
+    if (sim.active_contacts() > 0) touched = true;
+    else if (touched) break;
+  }
+  EXPECT_TRUE(touched);
+  const auto& p = sim.particles();
+  const Vec3 n{0, 0, 1};  // from the lower body to the upper sphere
+  std::size_t top = 0;
+  if (two_spheres && p.position_m[1].z > p.position_m[0].z) top = 1;
+  Vec3 v_contact = p.velocity_m_s[top] + cross(p.angular_velocity_rad_s[top], n * -radius);
+  double v_n_after = p.velocity_m_s[top].z;
+  if (two_spheres) {
+    const std::size_t low = 1 - top;
+    v_contact -= p.velocity_m_s[low] + cross(p.angular_velocity_rad_s[low], n * radius);
+    v_n_after -= p.velocity_m_s[low].z;
+  }
+  return {v_contact.x, v_n_after};
+}
+
+struct CurveSummary {
+  double worst_sliding = 0.0;            ///< |Ψ₂(engine) − (Ψ₁ − 4χ)| in gross sliding
+  double worst_reference_sliding = 0.0;  ///< same for the MDR reference
+  double worst_microslip = 0.0;          ///< |Ψ₂(engine) − Ψ₂(MDR)| in micro-slip
+  double worst_engine_vs_own_law = 0.0;  ///< |Ψ₂(engine) − Ψ₂(reduced total-spring law)| over the whole curve
+  double worst_rescaled_microslip = 0.0; ///< |Ψ₂(incremental rescaled) − Ψ₂(MDR)| in micro-slip
+  double worst_normal_speed_error = 0.0; ///< |v_n' − v_n| / v_n of the engine
+  double chi = 0.0;
+};
+
+/// Runs the curve Ψ₂(Ψ₁) for the engine and the three reduced laws and prints the table.
+CurveSummary tangential_rebound_curve(bool two_spheres, double youngs_pa, double v_n,
+                                      const std::vector<double>& psi_values) {
+  const double radius = 1e-3, mu = 0.3, nu = 0.3;
+  const Material glass{"stiff", 2500.0, youngs_pa, nu};
+  const double e_eff = effective_youngs_modulus(youngs_pa, nu, youngs_pa, nu);
+  const double g_eff = effective_shear_modulus(youngs_pa, nu, youngs_pa, nu);
+  const double mass = glass.density_kg_m3 * 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
+  const double inertia = 0.4 * mass * radius * radius;
+  const double bodies = two_spheres ? 2.0 : 1.0;
+  ImpactCase c;
+  c.r_eff_m = two_spheres ? radius / 2 : radius;
+  c.m_normal_kg = mass / bodies;
+  c.m_tangential_kg = 1.0 / (bodies * (1.0 / mass + radius * radius / inertia));
+  c.e_eff_pa = e_eff;
+  c.g_eff_pa = g_eff;
+  c.friction = mu;
+  c.v_n = v_n;
+  const double k = 2.0 * (1.0 - nu) / (2.0 - nu);  // = S_t/S_n = 4G*/E*
+  CurveSummary summary;
+  summary.chi = (1.0 - nu) / (2.0 - nu) * 3.5;
+  const double chi = summary.chi;
+  const double psi_sliding = 4.0 * chi - 1.0;
+  std::printf("%s, E = %g Pa, nu = %.2f, mu = %.2f, v_n = %g m/s: chi = %.4f, gross sliding for Psi1 >= %.4f\n",
+              two_spheres ? "sphere-sphere" : "sphere-wall", youngs_pa, nu, mu, v_n, chi, psi_sliding);
+  std::printf("  Psi1   Psi2_MBF(MDR)  Psi2_engine  Psi2_total_spring  Psi2_incr_rescaled  Psi1-4chi  e_t_MDR  "
+              "e_t_engine\n");
+  for (double psi1 : psi_values) {
+    const double v_c = psi1 * mu * v_n / k;
+    c.v_c = v_c;
+    const double psi2_ref = k * reduced_rebound_contact_velocity(c, ReducedLaw::mdr) / (mu * v_n);
+    const double psi2_total = k * reduced_rebound_contact_velocity(c, ReducedLaw::total_spring) / (mu * v_n);
+    const double psi2_rescaled = k * reduced_rebound_contact_velocity(c, ReducedLaw::incremental_rescaled) / (mu * v_n);
+    const EngineResult engine = engine_impact(two_spheres, radius, glass, mu, v_n, v_c);
+    const double psi2 = k * engine.v_c_after / (mu * v_n);
+    const double sliding = psi1 - 4.0 * chi;
+    std::printf("  %5.2f  %12.4f  %11.4f  %17.4f  %18.4f  %9.4f  %7.4f  %10.4f\n", psi1, psi2_ref, psi2, psi2_total,
+                psi2_rescaled, sliding, psi2_ref / psi1, psi2 / psi1);
+    summary.worst_normal_speed_error =
+        std::max(summary.worst_normal_speed_error, std::abs(engine.v_n_after - v_n) / v_n);
+    summary.worst_engine_vs_own_law = std::max(summary.worst_engine_vs_own_law, std::abs(psi2 - psi2_total));
+    if (psi1 >= psi_sliding) {
+      summary.worst_sliding = std::max(summary.worst_sliding, std::abs(psi2 - sliding));
+      summary.worst_reference_sliding = std::max(summary.worst_reference_sliding, std::abs(psi2_ref - sliding));
+    } else {
+      summary.worst_microslip = std::max(summary.worst_microslip, std::abs(psi2 - psi2_ref));
+      summary.worst_rescaled_microslip =
+          std::max(summary.worst_rescaled_microslip, std::abs(psi2_rescaled - psi2_ref));
+    }
+  }
+  std::printf("  gross sliding: worst |engine - (Psi1 - 4chi)| %.4f, MDR %.4f; micro-slip: worst |engine - MDR| "
+              "%.4f, |incremental rescaled - MDR| %.4f; |engine - reduced total-spring law| %.4f; normal speed "
+              "%.2e\n",
+              summary.worst_sliding, summary.worst_reference_sliding, summary.worst_microslip,
+              summary.worst_rescaled_microslip, summary.worst_engine_vs_own_law, summary.worst_normal_speed_error);
+  return summary;
+}
+
+const std::vector<double> psi_curve{0.1, 0.25, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.5, 4.0, 4.5, 5.0, 6.0, 8.0, 10.0};
+
+/// Checks everything except the micro-slip agreement with MBF (see the DISABLED_ test below).
+void check_curve(const CurveSummary& s) {
+  // Gross sliding: exact impulse ratio. Tolerance 0.5 % of the jump 4χ: the engine's lever arm R − δ
+  // (δ/R ≈ 1e-3) and O(dt²) with 4000 steps per contact are far below it.
+  EXPECT_LT(s.worst_sliding, 5e-3 * 4.0 * s.chi);
+  // The MDR reference must reproduce the exact sliding line too (checks its discretisation: 3000 springs,
+  // 20,000 steps per contact).
+  EXPECT_LT(s.worst_reference_sliding, 5e-3 * 4.0 * s.chi);
+  // The engine integrates its own law (total-spring Mindlin) correctly: agreement with the independent reduced
+  // integration to 0.02 in Ψ₂ (lever arm R − δ, 4000 vs 20,000 steps per contact).
+  EXPECT_LT(s.worst_engine_vs_own_law, 0.02);
+  // Elastic impact: the normal speed is restored (0.1 %).
+  EXPECT_LT(s.worst_normal_speed_error, 1e-3);
+}
+
+}  // namespace
+
+// The reference against a published statement of MBF (1976, Fig. 1): for a thin diametral slice of a sphere
+// (I = mR²/2, ν = 0.28, χ = 1.2558) the reflection angle Ψ₂ is negative at low incidence, contrary to the
+// rigid-body theory, and gross sliding starts at Ψ₁ = 4χ − 1 where Ψ₂ = −1.
+TEST(ObliqueImpact, ReferenceReproducesMawBarberFawcettSliceCase) {
+  const double nu = 0.28, radius = 1e-3, youngs = 7e10, mu = 0.3, v_n = 0.5;
+  const double mass = 2500.0 * 4.0 / 3.0 * std::numbers::pi * std::pow(radius, 3);
+  ImpactCase c;
+  c.r_eff_m = radius;
+  c.m_normal_kg = mass;
+  c.m_tangential_kg = mass / 3.0;  // 1/m_t = 1/m + R²/I with I = mR²/2
+  c.e_eff_pa = effective_youngs_modulus(youngs, nu, youngs, nu);
+  c.g_eff_pa = effective_shear_modulus(youngs, nu, youngs, nu);
+  c.friction = mu;
+  c.v_n = v_n;
+  const double k = 2.0 * (1.0 - nu) / (2.0 - nu), chi = (1.0 - nu) / (2.0 - nu) * 3.0;
+  EXPECT_NEAR(chi, 1.2558, 5e-5);
+  for (double psi1 : {0.1, 0.3, 0.6, 1.0, 2.0, 3.0, 4.0 * chi - 1.0}) {
+    c.v_c = psi1 * mu * v_n / k;
+    const double psi2 = k * reduced_rebound_contact_velocity(c, ReducedLaw::mdr) / (mu * v_n);
+    std::printf("slice, chi = %.4f: Psi1 = %.3f, Psi2 = %.4f\n", chi, psi1, psi2);
+    EXPECT_LT(psi2, 0.0) << "Psi1 = " << psi1;
+    if (psi1 > 4.0 * chi - 1.01) {
+      EXPECT_NEAR(psi2, -1.0, 5e-3);  // the sliding line at its start
+    }
+  }
+}
+
+TEST(ObliqueImpact, SphereWallTangentialReboundCurve) {
+  check_curve(tangential_rebound_curve(false, 7e10, 0.5, psi_curve));
+}
+
+// Sphere–sphere: the line of centres turns while the spheres slide past each other (the reduced theory keeps
+// the normal fixed), by about (path during contact)/(2R); v_n = 0.02 m/s and E = 7e11 Pa keep that turn
+// below 1e-4 rad so the comparison tests the contact law, not the geometry.
+TEST(ObliqueImpact, SphereSphereTangentialReboundCurve) {
+  check_curve(tangential_rebound_curve(true, 7e11, 0.02, psi_curve));
+}
+
+// Micro-slip tolerance 0.1 in Ψ₂ (1.7 % of the span 4χ = 5.76 of the curve), fixed before the comparison.
+// DISABLED: the engine's Mindlin slot fails it (worst deviation ≈ 0.45, see docs/dem.md, "Oblique impact"): the
+// total-spring form F_t = −8G*a·ξ ignores that the contact area grown during loading carries no old shear, so
+// at small angles it returns almost all the tangential energy (e_t ≈ 0.95 where MBF gives ≈ 0.2). Run with
+// --gtest_also_run_disabled_tests to see the numbers.
+TEST(ObliqueImpact, DISABLED_MicroSlipRegimeAgreesWithMawBarberFawcett) {
+  const CurveSummary wall = tangential_rebound_curve(false, 7e10, 0.5, psi_curve);
+  EXPECT_LT(wall.worst_microslip, 0.1);
+  const CurveSummary pair = tangential_rebound_curve(true, 7e11, 0.02, psi_curve);
+  EXPECT_LT(pair.worst_microslip, 0.1);
+}
