@@ -421,6 +421,11 @@ DiscrepancyReport analyse_discrepancy(const MeasuredData& data, const Discrepanc
     s.push_back("Gain: " + rep.loo_scheme + " RMSE " + fmt(base.loo_rmse) + " -> " + fmt(ch.loo_rmse) + " kg/s (" +
                 fmt(100 * (1 - ch.loo_rmse / base.loo_rmse), 2) + " % lower), F-test p " + fmt_p(ch.f_test.p_value) +
                 ", ΔAICc " + fmt(ch.delta_aicc, 3) + ".");
+    if (!(ch.loo_rmse < base.loo_rmse))
+      s.push_back("Caution: with one speed level held out, the refitted " + ch.name + " predicts it worse than the baseline (" +
+                  rep.loo_scheme + " RMSE " + fmt(ch.loo_rmse) + " vs " + fmt(base.loo_rmse) +
+                  " kg/s): the mechanism needs every measured level to be placed (typically a roll-off whose critical speed "
+                  "lies near the top of the range); trust it inside the measured range, do not extrapolate it.");
     for (const auto& p : rep.after.patterns) s.push_back("After the extension: " + p + ".");
   }
   return rep;

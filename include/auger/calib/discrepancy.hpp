@@ -19,10 +19,14 @@ namespace auger::calib {
 
 struct DiscrepancyOptions {
   BaselineFreedom freedom = BaselineFreedom::none;
-  /// Selection threshold: a mechanism is chosen only when all three hold.
+  /// Selection threshold: a mechanism is chosen only when all conditions hold.
   double alpha = 0.01;            ///< nested F test against the baseline: p < alpha
   double min_delta_aicc = 4.0;    ///< AICc(baseline) - AICc(mechanism) > min_delta_aicc
-  bool require_loo_gain = true;   ///< leave-one-out RMSE strictly lower than the baseline's
+  /// Also require a leave-one-out RMSE strictly lower than the baseline's. Off by default: on the randomised
+  /// acceptance scan (docs/discrepancy.md) it prevented no false positive (F test and AICc already reject them) but
+  /// vetoed 12 of 178 strong roll-offs, whose refit without the top speed level cannot place the critical speed
+  /// and extrapolates badly. The LOO RMSE is always computed and reported as the gain, with a warning when it rises.
+  bool require_loo_gain = false;
   /// Significance level for the diagnostics' words ("residuals grow with speed" etc.).
   double diagnostic_alpha = 0.01;
   /// Mechanisms to try (names from standard_mechanism_names()); empty: all.
@@ -41,7 +45,7 @@ struct CandidateResult {
   std::vector<ParameterEstimate> parameters;  ///< freedom parameters first (scale, offset), then the mechanism's
   double rss = 0, rmse = 0, bias = 0;         ///< bias = mean(measured - predicted)
   double aicc = 0, delta_aicc = 0;            ///< delta = AICc(baseline) - AICc(this): positive is better
-  double loo_rmse = 0;                        ///< leave-one-speed-out (or leave-one-row-out) RMSE
+  double loo_rmse = 0;                        ///< leave-one-speed-out (or leave-one-row-out) RMSE, all levels
   FTestResult f_test;                         ///< nested against the baseline
   bool passes_threshold = false, chosen = false;
   bool converged = true;
