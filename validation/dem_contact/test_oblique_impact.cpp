@@ -67,7 +67,11 @@ TEST(ObliqueImpact, GrossSlidingImpulseRatioIsTheFrictionCoefficient) {
 #include <numbers>
 #include <vector>
 
+#include <filesystem>
+
 #include "auger/dem/contact_laws.hpp"
+#include "auger/io/chart.hpp"
+#include "auger/io/csv.hpp"
 
 namespace {
 
@@ -233,6 +237,12 @@ CurveSummary tangential_rebound_curve(bool two_spheres, double youngs_pa, double
   const double psi_sliding = 4.0 * chi - 1.0;
   std::printf("%s, E = %g Pa, nu = %.2f, mu = %.2f, v_n = %g m/s: chi = %.4f, gross sliding for Psi1 >= %.4f\n",
               two_spheres ? "sphere-sphere" : "sphere-wall", youngs_pa, nu, mu, v_n, chi, psi_sliding);
+  auger::io::CsvWriter csv({"psi1", "psi2_mbf_mdr", "psi2_engine", "psi2_total_spring", "psi2_incremental_rescaled",
+                            "psi2_gross_sliding"});
+  auger::io::Series mbf{"MBF theory (MDR solution)", {}, {}, {}, auger::io::SeriesStyle::Lines};
+  auger::io::Series engine_series{"auger engine (Mindlin slot)", {}, {}, {}, auger::io::SeriesStyle::Points};
+  auger::io::Series rescaled{"incremental + rescale law", {}, {}, {}, auger::io::SeriesStyle::LinesPoints};
+  auger::io::Series rigid{"gross sliding: Psi1 - 4 chi", {}, {}, {}, auger::io::SeriesStyle::Lines};
   std::printf("  Psi1   Psi2_MBF(MDR)  Psi2_engine  Psi2_total_spring  Psi2_incr_rescaled  Psi1-4chi  e_t_MDR  "
               "e_t_engine\n");
   for (double psi1 : psi_values) {
@@ -246,6 +256,17 @@ CurveSummary tangential_rebound_curve(bool two_spheres, double youngs_pa, double
     const double sliding = psi1 - 4.0 * chi;
     std::printf("  %5.2f  %12.4f  %11.4f  %17.4f  %18.4f  %9.4f  %7.4f  %10.4f\n", psi1, psi2_ref, psi2, psi2_total,
                 psi2_rescaled, sliding, psi2_ref / psi1, psi2 / psi1);
+    csv.row(std::vector<double>{psi1, psi2_ref, psi2, psi2_total, psi2_rescaled, sliding});
+    mbf.x.push_back(psi1);
+    mbf.y.push_back(psi2_ref);
+    engine_series.x.push_back(psi1);
+    engine_series.y.push_back(psi2);
+    rescaled.x.push_back(psi1);
+    rescaled.y.push_back(psi2_rescaled);
+    if (psi1 >= psi_sliding - 1.0) {
+      rigid.x.push_back(psi1);
+      rigid.y.push_back(sliding);
+    }
     summary.worst_normal_speed_error =
         std::max(summary.worst_normal_speed_error, std::abs(engine.v_n_after - v_n) / v_n);
     summary.worst_engine_vs_own_law = std::max(summary.worst_engine_vs_own_law, std::abs(psi2 - psi2_total));
@@ -257,6 +278,21 @@ CurveSummary tangential_rebound_curve(bool two_spheres, double youngs_pa, double
       summary.worst_rescaled_microslip =
           std::max(summary.worst_rescaled_microslip, std::abs(psi2_rescaled - psi2_ref));
     }
+  }
+  // Table and chart for the docs: <build>/validation/dem_contact/oblique_impact_{wall,pair}.{csv,png}.
+  const std::filesystem::path out_dir = std::filesystem::path(AUGER_BINARY_DIR) / "validation" / "dem_contact";
+  std::filesystem::create_directories(out_dir);
+  const std::string stem = two_spheres ? "oblique_impact_pair" : "oblique_impact_wall";
+  csv.write(out_dir / (stem + ".csv"));
+  if (auger::io::chart_renderer_available()) {
+    auger::io::XYChart chart;
+    chart.title = std::string("Oblique elastic impact, ") + (two_spheres ? "sphere-sphere" : "sphere-wall") +
+                  " (nu = 0.3, mu = 0.3)";
+    chart.x_label = "Psi1 = 2(1-nu)/(2-nu) v_c/(mu v_n)";
+    chart.y_label = "Psi2 = 2(1-nu)/(2-nu) v_c'/(mu v_n)";
+    chart.series = {mbf, engine_series, rescaled, rigid};
+    chart.lines = {{psi_sliding, "gross sliding from 4 chi - 1", false}};
+    auger::io::render_png(chart, out_dir / (stem + ".png"));
   }
   std::printf("  gross sliding: worst |engine - (Psi1 - 4chi)| %.4f, MDR %.4f; micro-slip: worst |engine - MDR| "
               "%.4f, |incremental rescaled - MDR| %.4f; |engine - reduced total-spring law| %.4f; normal speed "
