@@ -214,6 +214,8 @@ ConeWall::ConeWall(const Vec3& axis_point, const Vec3& axis, double half_angle_r
                      "give a finite angular velocity");
   }
   length_ = (large_radius_ - small_radius_) / std::tan(half_angle_);
+  sin_half_angle_ = std::sin(half_angle_);
+  cos_half_angle_ = std::cos(half_angle_);
   in_plane_ = perpendicular(axis_);
 }
 
@@ -225,7 +227,7 @@ void ConeWall::find_contacts(const Vec3& centre, double radius, double range, st
   const Vec3 radial = d - axis_ * z;
   const double rho = norm(radial);
   const Vec3 outward = rho > 0.0 ? radial / rho : in_plane_;
-  const double sin_a = std::sin(half_angle_), cos_a = std::cos(half_angle_);
+  const double sin_a = sin_half_angle_, cos_a = cos_half_angle_;
   const double segment = (large_radius_ - small_radius_) / sin_a;  // generator length
   const double rel_rho = rho - small_radius_;
   const double along = rel_rho * sin_a + z * cos_a;                 // (P − A)·τ, τ = (sin α, cos α)

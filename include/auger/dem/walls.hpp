@@ -95,6 +95,7 @@ class ConeWall final : public Wall {
  private:
   Vec3 axis_point_, axis_, in_plane_;
   double half_angle_, small_radius_, large_radius_, length_;
+  double sin_half_angle_ = 0.0, cos_half_angle_ = 1.0;
   bool inside_;
   double omega_;
 };
