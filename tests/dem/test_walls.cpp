@@ -372,3 +372,45 @@ TEST(Walls, BadShapeParametersThrowNamingTheValue) {
   expect_input_error_naming([] { BoxWall({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.01, 0.01, 0.01}, false, 0, 7u); },
                             "mask 7");
 }
+
+#include "auger/dem/simulation.hpp"
+
+// The new walls inside the engine: spheres settled in an open-top box container rest on its floor and corners;
+// the load the particles put on the walls balances their weight (static equilibrium, Newton's third law).
+TEST(Walls, SpheresSettleInAnOpenBoxAndLoadItWithTheirWeight) {
+  SimulationSettings s;
+  s.box = Box{{-0.01, -0.01, 0.0}, {0.01, 0.01, 0.03}, {false, false, false}};
+  Simulation sim(s);
+  const int m = sim.add_material(Material{"m", 1000.0, 1e7, 0.3});
+  InteractionProperties props;
+  props.restitution = 0.3;
+  props.friction = 0.5;
+  sim.set_interaction(m, m, props);
+  sim.add_wall(std::make_unique<BoxWall>(Vec3{0, 0, 0.01}, Vec3{1, 0, 0}, Vec3{0, 1, 0}, Vec3{0.006, 0.006, 0.01},
+                                         true, m, 0b011111u));
+  int k = 0;
+  for (int iz = 0; iz < 3; ++iz) {
+    for (int iy = -2; iy <= 2; ++iy) {
+      for (int ix = -2; ix <= 2; ++ix) {
+        const double jitter = 1e-5 * ((k++ * 37) % 11 - 5);
+        sim.add_particle({ix * 2.3e-3 + jitter, iy * 2.3e-3 - jitter, 1.2e-3 + iz * 2.3e-3}, {}, 1e-3, m);
+      }
+    }
+  }
+  sim.initialize();
+  sim.run_until(0.4);
+  double weight = 0.0;
+  for (double mass : sim.particles().mass_kg) weight += mass * 9.80665;
+  const Vec3 load = sim.wall_loads()[0].force_n;
+  std::printf("75 spheres in an open box: wall load z %.6e N vs weight %.6e N, KE %.3e J, overflows %zu\n", load.z,
+              weight, sim.kinetic_energy_j(), sim.wall_slot_overflows());
+  // 0.5 %: the bed is at rest (residual kinetic energy checked below), so only its small oscillation remains.
+  EXPECT_NEAR(-load.z, weight, 5e-3 * weight);
+  EXPECT_LT(sim.kinetic_energy_j(), 1e-3 * weight * 1e-3);     // well below mg·(1 mm) for the whole bed
+  EXPECT_EQ(sim.wall_slot_overflows(), 0u);
+  for (const Vec3& p : sim.particles().position_m) {
+    EXPECT_LT(std::abs(p.x), 0.006);
+    EXPECT_LT(std::abs(p.y), 0.006);
+    EXPECT_GT(p.z, 0.0);
+  }
+}
