@@ -3,12 +3,21 @@
 #include "auger/dem/conveyor.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <numbers>
 #include <random>
+#include <sstream>
 #include <string>
+#include <type_traits>
+
+#include <omp.h>
 
 #include "auger/core/error.hpp"
 #include "auger/dem/conveyor_walls.hpp"
@@ -22,6 +31,7 @@ namespace auger::dem {
 namespace {
 
 constexpr double pi = std::numbers::pi;
+constexpr double inf_length = std::numeric_limits<double>::infinity();
 
 void require(bool ok, const std::string& key, double value, const std::string& fix) {
   if (!ok) throw InputError("conveyor case: " + key, "value " + format_value(value), fix);
@@ -77,6 +87,81 @@ Layout make_layout(const ConveyorCase& c) {
   return l;
 }
 
+// --- restart state: a text file of named fields, doubles in hexadecimal (exact) ------------------------------------
+
+constexpr const char* state_magic = "auger-conveyor-state";
+constexpr int state_version = 1;
+
+class StateWriter {
+ public:
+  void field(const char* name, double v) { out_ << name << ' ' << hex(v) << '\n'; }
+  void field(const char* name, std::int64_t v) { out_ << name << ' ' << v << '\n'; }
+  void field(const char* name, std::uint64_t v) { out_ << name << ' ' << v << '\n'; }
+  void text(const char* name, const std::string& v) { out_ << name << ' ' << v << '\n'; }
+  template <class T, class Put>
+  void list(const char* name, const std::vector<T>& v, Put put) {
+    out_ << name << ' ' << v.size();
+    for (const auto& x : v) {
+      out_ << ' ';
+      put(out_, x);
+    }
+    out_ << '\n';
+  }
+  static std::string hex(double v) {
+    char b[40];
+    std::snprintf(b, sizeof b, "%a", v);
+    return b;
+  }
+  std::string str() const { return out_.str(); }
+
+ private:
+  std::ostringstream out_;
+};
+
+class StateReader {
+ public:
+  StateReader(std::string text, std::string path) : in_(std::move(text)), path_(std::move(path)) {}
+  void expect(const char* name) {
+    std::string got;
+    if (!(in_ >> got) || got != name) fail("expected field '" + std::string(name) + "', found '" + got + "'");
+  }
+  double real() {
+    std::string t;
+    in_ >> t;
+    char* end = nullptr;
+    const double v = std::strtod(t.c_str(), &end);
+    if (t.empty() || end != t.c_str() + t.size()) fail("'" + t + "' is not a number");
+    return v;
+  }
+  std::int64_t integer() {
+    std::int64_t v = 0;
+    if (!(in_ >> v)) fail("an integer is missing");
+    return v;
+  }
+  std::size_t count(std::size_t limit) {
+    const std::int64_t n = integer();
+    if (n < 0 || static_cast<std::uint64_t>(n) > limit) fail("count " + std::to_string(n) + " out of range");
+    return static_cast<std::size_t>(n);
+  }
+  std::string word() {
+    std::string t;
+    if (!(in_ >> t)) fail("a word is missing");
+    return t;
+  }
+  std::string rest_of_line() {
+    std::string t;
+    std::getline(in_ >> std::ws, t);
+    return t;
+  }
+  [[noreturn]] void fail(const std::string& what) const {
+    throw IoError("conveyor restart state '" + path_ + "': " + what + "; the file is damaged or from another version");
+  }
+
+ private:
+  std::istringstream in_;
+  std::string path_;
+};
+
 Vec3 park_position(const Layout& l, std::size_t slot) {
   const std::size_t ix = slot % l.park_nx, iy = (slot / l.park_nx) % l.park_ny, iz = slot / (l.park_nx * l.park_ny);
   return {l.park_x0 + l.park_spacing * static_cast<double>(ix), l.park_y0 + l.park_spacing * static_cast<double>(iy),
@@ -87,16 +172,21 @@ Vec3 park_position(const Layout& l, std::size_t slot) {
 
 void validate_conveyor_case(const ConveyorCase& c) {
   const auto& g = c.screw;
-  require(c.tube_inner_diameter_m > g.flight_outer_diameter_m, "tube.inner_diameter_m", c.tube_inner_diameter_m,
-          "the tube must be wider than the flight (" + format_value(g.flight_outer_diameter_m) + " m)");
+  require(std::isfinite(c.tube_inner_diameter_m) && c.tube_inner_diameter_m > g.flight_outer_diameter_m,
+          "tube.inner_diameter_m", c.tube_inner_diameter_m,
+          "the radial clearance (tube inner diameter - flight outer diameter)/2 = " +
+              format_value(0.5 * (c.tube_inner_diameter_m - g.flight_outer_diameter_m)) +
+              " m must be > 0: give a tube wider than the flight (screw.flight_outer_diameter_m = " +
+              format_value(g.flight_outer_diameter_m) + " m)");
+  require(g.shaft_diameter_m < g.flight_outer_diameter_m, "screw.shaft_diameter_m", g.shaft_diameter_m,
+          "the shaft must be thinner than the flight (screw.flight_outer_diameter_m = " +
+              format_value(g.flight_outer_diameter_m) + " m)");
   require(c.speed_rpm > 0.0 && std::isfinite(c.speed_rpm), "operation.speed_rpm", c.speed_rpm,
           "give a positive speed; the sense follows from the hand and conveying_direction");
   require(c.conveying_direction == 1 || c.conveying_direction == -1, "operation.conveying_direction",
           c.conveying_direction, "use +1 (+axis) or -1 (-axis)");
   require(c.particles.radius_min_m > 0.0 && c.particles.radius_max_m >= c.particles.radius_min_m,
           "particles.radius_max_m", c.particles.radius_max_m, "give 0 < radius_min <= radius_max");
-  const double clearance = 0.5 * (c.tube_inner_diameter_m - g.flight_outer_diameter_m);
-  (void)clearance;
   require(c.bulk_density_kg_m3 > 0.0 && c.bulk_density_kg_m3 < c.particles.material.density_kg_m3,
           "bulk_density_kg_m3", c.bulk_density_kg_m3,
           "give the bulk density (> 0, below the particle density " + format_value(c.particles.material.density_kg_m3) +
@@ -123,10 +213,16 @@ void validate_conveyor_case(const ConveyorCase& c) {
     require(c.conveying_direction == 1, "operation.conveying_direction", c.conveying_direction,
             "the full conveyor discharges at tube end_m > start_m: use +1 (mirror the geometry otherwise)");
     require(c.tube_end_m > c.tube_start_m, "tube.end_m", c.tube_end_m, "give end_m > start_m");
+    require(c.tube_end_m > c.tube_start_m + c.feed_length_m, "tube.end_m", c.tube_end_m,
+            "the mass-flow sensor plane x = tube.end_m must lie past the feed section (tube.start_m + "
+            "feed.feed_length_m = " + format_value(c.tube_start_m + c.feed_length_m) + " m)");
     require(c.feed_length_m > 4.0 * c.particles.radius_max_m && c.tube_start_m + c.feed_length_m < c.tube_end_m,
             "feed.feed_length_m", c.feed_length_m, "the feed section must fit in the tube and hold a few particles");
-    require(c.hopper.width_m > 4.0 * c.particles.radius_max_m && c.hopper.width_m < c.tube_inner_diameter_m,
-            "hopper.width_m", c.hopper.width_m, "give a width between 4 particle radii and the tube inner diameter");
+    require(c.hopper.width_m > 4.0 * c.particles.radius_max_m, "hopper.width_m", c.hopper.width_m,
+            "give a hopper wider than 4 particle radii (" + format_value(4.0 * c.particles.radius_max_m) + " m)");
+    require(c.hopper.width_m < c.tube_inner_diameter_m, "hopper.width_m", c.hopper.width_m,
+            "the hopper outlet must lie on the tube's inlet opening: give a width below the tube inner diameter " +
+                format_value(c.tube_inner_diameter_m) + " m (wider walls miss the tube)");
     require(c.hopper.height_m > 8.0 * c.particles.radius_max_m, "hopper.height_m", c.hopper.height_m,
             "give a hopper taller than 8 particle radii");
     require(c.hopper.feed_interval_s > 0.0, "hopper.feed_interval_s", c.hopper.feed_interval_s, "give > 0");
@@ -196,8 +292,95 @@ TriangleMesh conveyor_static_mesh(const ConveyorCase& c) {
   return mesh;
 }
 
-ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& observer) {
+OverlapStatistics conveyor_overlaps(const ParticleArrays& p, const std::vector<unsigned char>& active_by_id,
+                                    const HelicoidScrew& screw, double tube_radius_m, double tube_start_m,
+                                    double tube_end_m, double period_x_m) {
+  OverlapStatistics out;
+  double sum = 0.0;
+  auto add = [&](double overlap, double radius) {
+    if (overlap <= 0.0) return;
+    const double ratio = overlap / radius;
+    sum += ratio;
+    out.max_ratio = std::max(out.max_ratio, ratio);
+    ++out.contacts;
+  };
+  std::vector<std::size_t> members;
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.id[i] >= active_by_id.size() || !active_by_id[p.id[i]]) continue;
+    members.push_back(i);
+    rmax = std::max(rmax, p.radius_m[i]);
+  }
+  if (members.empty()) return out;
+  // Cell hash of width 2 r_max: touching spheres lie in the same or neighbouring cells.
+  const double cell = 2.0 * rmax;
+  const bool wrap = period_x_m > 0.0;
+  const long nx_period = wrap ? std::max(1L, static_cast<long>(std::floor(period_x_m / cell))) : 0;
+  const double cell_x = wrap ? period_x_m / static_cast<double>(nx_period) : cell;
+  auto key_of = [&](long ix, long iy, long iz) {
+    if (wrap) ix = ((ix % nx_period) + nx_period) % nx_period;
+    return (static_cast<std::uint64_t>(ix + (1L << 20)) << 42) | (static_cast<std::uint64_t>(iy + (1L << 20)) << 21) |
+           static_cast<std::uint64_t>(iz + (1L << 20));
+  };
+  auto coord = [&](std::size_t i) {
+    const Vec3& x = p.position_m[i];
+    double xx = x.x;
+    if (wrap) xx -= period_x_m * std::floor(xx / period_x_m);
+    return std::array<long, 3>{static_cast<long>(std::floor(xx / cell_x)), static_cast<long>(std::floor(x.y / cell)),
+                               static_cast<long>(std::floor(x.z / cell))};
+  };
+  std::vector<std::pair<std::uint64_t, std::size_t>> keyed;
+  keyed.reserve(members.size());
+  for (std::size_t i : members) {
+    const auto c = coord(i);
+    keyed.emplace_back(key_of(c[0], c[1], c[2]), i);
+  }
+  std::sort(keyed.begin(), keyed.end());
+  for (std::size_t i : members) {
+    const auto c = coord(i);
+    std::vector<long> xs;  // distinct neighbouring x cells (a short period maps several offsets to one cell)
+    for (long dx = -1; dx <= 1; ++dx) {
+      long ix = c[0] + dx;
+      if (wrap) ix = ((ix % nx_period) + nx_period) % nx_period;
+      if (std::find(xs.begin(), xs.end(), ix) == xs.end()) xs.push_back(ix);
+    }
+    for (long ix : xs) {
+      for (long dy = -1; dy <= 1; ++dy) {
+        for (long dz = -1; dz <= 1; ++dz) {
+          const std::uint64_t key = key_of(ix, c[1] + dy, c[2] + dz);
+          auto it = std::lower_bound(keyed.begin(), keyed.end(), std::make_pair(key, std::size_t{0}));
+          for (; it != keyed.end() && it->first == key; ++it) {
+            const std::size_t j = it->second;
+            if (j <= i) continue;  // each pair once
+            Vec3 d = p.position_m[j] - p.position_m[i];
+            if (wrap) d.x -= period_x_m * std::round(d.x / period_x_m);
+            add(p.radius_m[i] + p.radius_m[j] - norm(d), std::min(p.radius_m[i], p.radius_m[j]));
+          }
+        }
+      }
+    }
+  }
+  for (std::size_t i : members) {
+    const Vec3& x = p.position_m[i];
+    const double r = p.radius_m[i];
+    add(r - screw.closest_point(x).signed_distance, r);
+    if (tube_radius_m > 0.0 && x.x >= tube_start_m && x.x <= tube_end_m) {
+      add(std::hypot(x.y, x.z) + r - tube_radius_m, r);
+    }
+  }
+  if (out.contacts > 0) out.mean_ratio = sum / static_cast<double>(out.contacts);
+  return out;
+}
+
+ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& observer, const ConveyorRunControl& control) {
   validate_conveyor_case(c);
+  if (control.threads > 0) omp_set_num_threads(control.threads);
+  const bool resuming = !control.resume_dir.empty();
+  if (control.checkpoint_every > 0 && control.checkpoint_dir.empty()) {
+    throw InputError("conveyor run: checkpoint_dir", "checkpoints every " + std::to_string(control.checkpoint_every) +
+                                                         " output steps but no directory",
+                     "give a checkpoint directory");
+  }
   const bool periodic = c.mode == ConveyorMode::periodic;
   const Layout layout = make_layout(c);
   const double r_tube = tube_radius(c);
@@ -209,6 +392,9 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   settings.rayleigh_fraction = c.rayleigh_fraction;
   settings.time_step_s = c.time_step_s;
   settings.model = c.contacts.model;
+  // Verlet skin from the case's largest radius (the engine's default rule, 0.3 r_max, would take r_max of the
+  // particles present at the first initialisation: a resumed run would then choose another skin).
+  settings.skin_m = 0.3 * c.particles.radius_max_m;
   Simulation sim(settings);
   const int particle_material = sim.add_material(c.particles.material);
   const int wall_material = sim.add_material(c.contacts.wall_material);
@@ -291,6 +477,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   CrossingCounter backflow_sensor({backflow_x, 0, 0}, axis, periodic ? periodic_length(c) : 0.0, clearance);
 
   std::mt19937_64 rng(c.seed);
+  bool rebuild_pending = false;  // a list rebuild was requested for the next step (not in the engine's checkpoint)
   const double mean_particle_mass = c.particles.material.density_kg_m3 * 4.0 / 3.0 * pi * mean_cube_radius(c.particles);
 
   auto register_insert = [&](std::uint32_t id, double mass) {
@@ -303,7 +490,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   };
 
   // --- initial fill (periodic) ----------------------------------------------------------------------------------
-  if (periodic) {
+  if (periodic && !resuming) {
     const double target_mass = c.fill_level * free_volume_per_pitch * c.periodic_pitches * c.bulk_density_kg_m3;
     const auto target_count = static_cast<std::size_t>(std::llround(target_mass / mean_particle_mass));
     const double r_shaft = 0.5 * c.screw.shaft_diameter_m;
@@ -396,7 +583,10 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
         register_insert(id, sim.particles().mass_kg.back());
       }
     }
-    if (!recycled.empty()) sim.request_rebuild(false);
+    if (!recycled.empty()) {
+      sim.request_rebuild(false);
+      rebuild_pending = true;
+    }
   };
 
   auto park = [&](std::size_t i) {
@@ -422,20 +612,238 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     p.angular_velocity_rad_s[i] = Vec3{};
   };
 
-  if (!periodic) feed();  // the engine needs particles to choose its time step
-  if (sim.particles().size() == 0) {
+  if (!periodic && !resuming) feed();  // the engine needs particles to choose its time step
+  if (!resuming && sim.particles().size() == 0) {
     throw InputError("conveyor case: particles", "the factory could not place any particle in the hopper",
                      "check the hopper size against the particle radius");
   }
-  sim.initialize();
-  result.time_step_s = sim.time_step_s();
-  const double t0 = sim.time_s();
-  const double t_end = t0 + c.duration_s;
+  if (!resuming) sim.initialize();
+  double t0 = sim.time_s();
 
   // Window accumulators.
   double window_start = t0, window_flow = 0.0, window_torque = 0.0, window_time = 0.0;
   double next_window = t0 + c.sample_interval_s, next_output = t0, next_feed = t0 + c.hopper.feed_interval_s;
   std::size_t output_index = 0;
+  double last_output_time = -std::numeric_limits<double>::infinity();
+
+  // --- restart state (everything the driver remembers besides the engine's checkpoint) --------------------------
+  const std::string engine_file = "engine.ckpt", state_file = "conveyor.state";
+  auto save_state = [&](const std::string& dir) {
+    std::filesystem::create_directories(dir);
+    sim.write_checkpoint((std::filesystem::path(dir) / engine_file).string());
+    StateWriter w;
+    w.text(state_magic, std::to_string(state_version));
+    w.text("case", c.name.empty() ? std::string("-") : c.name);
+    w.field("time", sim.time_s());
+    w.field("steps", static_cast<std::uint64_t>(result.steps));
+    w.field("t0", t0);
+    w.field("time_step", result.time_step_s);
+    w.field("achieved_fill_level", result.achieved_fill_level);
+    w.field("window_start", window_start);
+    w.field("window_flow", window_flow);
+    w.field("window_torque", window_torque);
+    w.field("window_time", window_time);
+    w.field("next_window", next_window);
+    w.field("next_output", next_output);
+    w.field("next_feed", next_feed);
+    w.field("output_index", static_cast<std::uint64_t>(output_index));
+    w.field("last_output_time", last_output_time);
+    w.field("rebuild_pending", static_cast<std::int64_t>(rebuild_pending ? 1 : 0));
+    w.field("residence_sum", result.residence_time_mean_s);
+    w.field("residence_sum2", result.residence_time_sd_s);
+    w.field("residence_count", result.residence_count);
+    w.field("ledger_inserted_count", result.ledger.inserted_count());
+    w.field("ledger_discharged_count", result.ledger.discharged_count());
+    w.field("ledger_inserted_mass", result.ledger.inserted_mass_kg());
+    w.field("ledger_discharged_mass", result.ledger.discharged_mass_kg());
+    w.field("ledger_checks", static_cast<std::uint64_t>(result.ledger.checks()));
+    std::ostringstream rng_text;
+    rng_text << rng;
+    w.text("rng", rng_text.str());
+    auto put_u = [](std::ostream& o, auto v) { o << static_cast<std::uint64_t>(v); };
+    auto put_d = [](std::ostream& o, double v) { o << StateWriter::hex(v); };
+    w.list("active", active, put_u);
+    w.list("entry_time", entry_time, put_d);
+    w.list("parked", parked, put_u);
+    w.list("park_slot_of", park_slot_of, put_u);
+    w.list("free_slots", free_slots, put_u);
+    w.field("next_slot", static_cast<std::uint64_t>(next_slot));
+    for (const CrossingCounter* counter : {&discharge_sensor, &backflow_sensor}) {
+      const CrossingCounter::State cs = counter->state();
+      w.list("sensor_last", cs.last, [](std::ostream& o, const Vec3& v) {
+        o << StateWriter::hex(v.x) << ' ' << StateWriter::hex(v.y) << ' ' << StateWriter::hex(v.z);
+      });
+      w.list("sensor_tracked", cs.tracked, put_u);
+      w.field("sensor_counts", cs.forward_count);
+      w.field("sensor_counts_back", cs.backward_count);
+      w.field("sensor_mass", cs.forward_mass);
+      w.field("sensor_mass_back", cs.backward_mass);
+      w.field("sensor_window", cs.window_forward);
+      w.field("sensor_window_back", cs.window_backward);
+    }
+    w.list("samples", result.samples, [](std::ostream& o, const FlowSample& f) {
+      for (double v : {f.time_s, f.mass_flow_kg_s, f.forward_kg_s, f.backward_kg_s, f.backflow_kg_s,
+                       f.axial_velocity_m_s, f.holdup_kg, f.fill_ratio, f.load_torque_nm, f.drive_power_w,
+                       f.kinetic_energy_j, f.mean_overlap_ratio, f.max_overlap_ratio}) {
+        o << StateWriter::hex(v) << ' ';
+      }
+      o << f.contact_count << ' ' << f.particle_count;
+    });
+    w.text("end", "1");
+    const std::filesystem::path target = std::filesystem::path(dir) / state_file;
+    const std::filesystem::path temp = target.string() + ".tmp";
+    {
+      std::ofstream out(temp, std::ios::binary | std::ios::trunc);
+      out << w.str();
+      out.flush();
+      if (!out) throw IoError("cannot write the conveyor restart state '" + temp.string() + "' (disk full?)");
+    }
+    std::filesystem::rename(temp, target);
+  };
+  auto load_state = [&](const std::string& dir) {
+    const std::filesystem::path path = std::filesystem::path(dir) / state_file;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+      throw IoError("cannot read the conveyor restart state '" + path.string() +
+                    "'; give the directory a run with --checkpoint-every wrote");
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    StateReader r(text.str(), path.string());
+    r.expect(state_magic);
+    if (r.word() != std::to_string(state_version)) r.fail("unknown version");
+    r.expect("case");
+    const std::string state_case = r.rest_of_line();
+    if (state_case != (c.name.empty() ? std::string("-") : c.name)) {
+      throw InputError("resume: " + path.string(),
+                       "the checkpoint is of case '" + state_case + "', not '" + c.name + "'",
+                       "resume with the case card (and --set options) that wrote it");
+    }
+    constexpr std::size_t big = std::size_t{1} << 32;
+    r.expect("time");
+    const double time = r.real();
+    r.expect("steps");
+    result.steps = r.count(std::numeric_limits<std::size_t>::max() / 2);
+    r.expect("t0");
+    t0 = r.real();
+    r.expect("time_step");
+    result.time_step_s = r.real();
+    r.expect("achieved_fill_level");
+    result.achieved_fill_level = r.real();
+    r.expect("window_start");
+    window_start = r.real();
+    r.expect("window_flow");
+    window_flow = r.real();
+    r.expect("window_torque");
+    window_torque = r.real();
+    r.expect("window_time");
+    window_time = r.real();
+    r.expect("next_window");
+    next_window = r.real();
+    r.expect("next_output");
+    next_output = r.real();
+    r.expect("next_feed");
+    next_feed = r.real();
+    r.expect("output_index");
+    output_index = r.count(big);
+    r.expect("last_output_time");
+    last_output_time = r.real();
+    r.expect("rebuild_pending");
+    rebuild_pending = r.integer() != 0;
+    r.expect("residence_sum");
+    result.residence_time_mean_s = r.real();
+    r.expect("residence_sum2");
+    result.residence_time_sd_s = r.real();
+    r.expect("residence_count");
+    result.residence_count = r.integer();
+    r.expect("ledger_inserted_count");
+    const std::int64_t ic = r.integer();
+    r.expect("ledger_discharged_count");
+    const std::int64_t dc = r.integer();
+    r.expect("ledger_inserted_mass");
+    const double im = r.real();
+    r.expect("ledger_discharged_mass");
+    const double dm = r.real();
+    r.expect("ledger_checks");
+    const std::size_t checks = r.count(big);
+    result.ledger.restore(ic, dc, im, dm, checks);
+    r.expect("rng");
+    std::istringstream rng_text(r.rest_of_line());
+    rng_text >> rng;
+    if (!rng_text) r.fail("the random generator state is unreadable");
+    auto read_u = [&](auto& v, const char* name) {
+      r.expect(name);
+      v.resize(r.count(big));
+      using T = typename std::remove_reference_t<decltype(v)>::value_type;
+      for (auto& x : v) x = static_cast<T>(r.count(std::numeric_limits<std::uint32_t>::max()));
+    };
+    auto read_d = [&](std::vector<double>& v, const char* name) {
+      r.expect(name);
+      v.resize(r.count(big));
+      for (auto& x : v) x = r.real();
+    };
+    read_u(active, "active");
+    read_d(entry_time, "entry_time");
+    read_u(parked, "parked");
+    r.expect("park_slot_of");
+    park_slot_of.resize(r.count(big));
+    for (auto& x : park_slot_of) {
+      const std::string t = r.word();
+      char* end = nullptr;
+      const unsigned long long v = std::strtoull(t.c_str(), &end, 10);
+      if (t.empty() || end != t.c_str() + t.size()) r.fail("park slot '" + t + "' is not a count");
+      x = static_cast<std::size_t>(v);
+    }
+    read_u(free_slots, "free_slots");
+    r.expect("next_slot");
+    next_slot = r.count(big);
+    for (CrossingCounter* counter : {&discharge_sensor, &backflow_sensor}) {
+      CrossingCounter::State cs;
+      r.expect("sensor_last");
+      cs.last.resize(r.count(big));
+      for (auto& v : cs.last) v = Vec3{r.real(), r.real(), r.real()};
+      read_u(cs.tracked, "sensor_tracked");
+      r.expect("sensor_counts");
+      cs.forward_count = r.integer();
+      r.expect("sensor_counts_back");
+      cs.backward_count = r.integer();
+      r.expect("sensor_mass");
+      cs.forward_mass = r.real();
+      r.expect("sensor_mass_back");
+      cs.backward_mass = r.real();
+      r.expect("sensor_window");
+      cs.window_forward = r.real();
+      r.expect("sensor_window_back");
+      cs.window_backward = r.real();
+      counter->restore(cs);
+    }
+    r.expect("samples");
+    result.samples.resize(r.count(big));
+    for (auto& f : result.samples) {
+      for (double* v : {&f.time_s, &f.mass_flow_kg_s, &f.forward_kg_s, &f.backward_kg_s, &f.backflow_kg_s,
+                        &f.axial_velocity_m_s, &f.holdup_kg, &f.fill_ratio, &f.load_torque_nm, &f.drive_power_w,
+                        &f.kinetic_energy_j, &f.mean_overlap_ratio, &f.max_overlap_ratio}) {
+        *v = r.real();
+      }
+      f.contact_count = r.integer();
+      f.particle_count = r.integer();
+    }
+    r.expect("end");
+    sim.read_checkpoint((std::filesystem::path(dir) / engine_file).string());
+    if (sim.time_s() != time) {
+      r.fail("its time " + format_value(time) + " s differs from the engine checkpoint's " +
+             format_value(sim.time_s()) + " s (written by different runs)");
+    }
+    if (active.size() < sim.particles().size()) r.fail("fewer particle flags than particles");
+    if (rebuild_pending) sim.request_rebuild(false);
+  };
+  if (resuming) {
+    load_state(control.resume_dir);
+    result.resumed_at_s = sim.time_s();
+  }
+  result.time_step_s = sim.time_step_s();
+  const double t_end = t0 + c.duration_s;
+  std::size_t checkpoints_written = 0;
   auto in_system = [&](std::int64_t& count, double& mass) {
     count = 0;
     mass = 0.0;
@@ -446,7 +854,6 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       mass += p.mass_kg[i];
     }
   };
-  double last_output_time = -std::numeric_limits<double>::infinity();
   auto output = [&]() {
     last_output_time = sim.time_s();
     std::int64_t count = 0;
@@ -465,13 +872,16 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     }
     ++output_index;
   };
-  output();
-  next_output = t0 + c.output_interval_s;
+  if (!resuming) {
+    output();
+    next_output = t0 + c.output_interval_s;
+  }
 
   const double removal_x = c.tube_end_m + 2.0 * c.particles.radius_max_m + 0.005;
   const double removal_z = -r_tube - 2.0 * c.particles.radius_max_m;
   while (sim.time_s() < t_end - 1e-12) {
     sim.step();
+    rebuild_pending = false;
     ++result.steps;
     const double dt = sim.time_step_s();
     auto& p = sim.particles();
@@ -491,7 +901,10 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
           moved = true;
         }
       }
-      if (moved) sim.request_rebuild(false);
+      if (moved) {
+        sim.request_rebuild(false);
+        rebuild_pending = true;
+      }
     }
     discharge_sensor.update(p, &active);
     backflow_sensor.update(p, &active);
@@ -518,18 +931,47 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       s.fill_ratio = s.holdup_kg / (c.bulk_density_kg_m3 * free_volume_per_pitch * section_pitches);
       s.load_torque_nm = window_torque / window_time;
       s.drive_power_w = -s.load_torque_nm * omega;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!active[p.id[i]]) continue;
+        ++s.particle_count;
+        s.kinetic_energy_j += 0.5 * p.mass_kg[i] * norm2(p.velocity_m_s[i]) +
+                              0.5 * p.inertia_kg_m2[i] * norm2(p.angular_velocity_rad_s[i]);
+      }
+      s.contact_count = static_cast<std::int64_t>(sim.active_contacts());
+      const OverlapStatistics overlaps =
+          conveyor_overlaps(p, active, *screw, r_tube, periodic ? -inf_length : c.tube_start_m,
+                            periodic ? inf_length : c.tube_end_m, periodic ? periodic_length(c) : 0.0);
+      s.mean_overlap_ratio = overlaps.mean_ratio;
+      s.max_overlap_ratio = overlaps.max_ratio;
       result.samples.push_back(s);
       window_start = sim.time_s();
       window_flow = window_torque = window_time = 0.0;
       next_window += c.sample_interval_s;
     }
+    bool output_now = false;
     if (sim.time_s() >= next_output - 1e-12) {
       output();
       next_output += c.output_interval_s;
+      output_now = true;
     }
     if (!periodic && sim.time_s() >= next_feed - 1e-12) {
       feed();
       next_feed += c.hopper.feed_interval_s;
+    }
+    if (output_now && control.checkpoint_every > 0 && (output_index - 1) % control.checkpoint_every == 0 &&
+        sim.time_s() < t_end - 1e-12) {
+      save_state(control.checkpoint_dir);
+      // Continue from the checkpoint just written, exactly as a resumed run does (the engine rebuilds its
+      // neighbour list on reading), so that an interrupted and resumed run repeats this one bit for bit.
+      sim.read_checkpoint((std::filesystem::path(control.checkpoint_dir) / engine_file).string());
+      if (rebuild_pending) sim.request_rebuild(false);
+      ++checkpoints_written;
+      if (control.stop_after_checkpoints > 0 && checkpoints_written >= control.stop_after_checkpoints) {
+        result.interrupted = true;
+        result.simulated_time_s = sim.time_s() - t0;
+        result.particles_total = sim.particles().size();
+        return result;
+      }
     }
   }
   if (sim.time_s() > last_output_time) output();
@@ -569,6 +1011,11 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   const double sense = omega >= 0.0 ? 1.0 : -1.0;
   result.torque_nm = {-load.mean * sense, load.ci_half_width};
   result.power_w = steady([](const FlowSample& s) { return s.drive_power_w; });
+  for (std::size_t k = first; k < result.samples.size(); ++k) {
+    result.mean_overlap_ratio += result.samples[k].mean_overlap_ratio;
+    result.max_overlap_ratio = std::max(result.max_overlap_ratio, result.samples[k].max_overlap_ratio);
+  }
+  if (result.samples.size() > first) result.mean_overlap_ratio /= static_cast<double>(result.samples.size() - first);
 
   const auto& p = sim.particles();
   result.holdup_per_pitch_kg = axial_holdup_kg(p, origin, axis, bins_start, lead(c), bins, &active);

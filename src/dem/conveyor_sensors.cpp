@@ -134,4 +134,28 @@ void MassLedger::check(std::int64_t in_system_count, double in_system_mass_kg, d
   }
 }
 
+CrossingCounter::State CrossingCounter::state() const {
+  State s;
+  s.last = last_;
+  s.tracked = tracked_;
+  s.forward_count = forward_count_;
+  s.backward_count = backward_count_;
+  s.forward_mass = forward_mass_;
+  s.backward_mass = backward_mass_;
+  s.window_forward = window_forward_;
+  s.window_backward = window_backward_;
+  return s;
+}
+
+void CrossingCounter::restore(const State& s) {
+  last_ = s.last;
+  tracked_ = s.tracked;
+  forward_count_ = s.forward_count;
+  backward_count_ = s.backward_count;
+  forward_mass_ = s.forward_mass;
+  backward_mass_ = s.backward_mass;
+  window_forward_ = s.window_forward;
+  window_backward_ = s.window_backward;
+}
+
 }  // namespace auger::dem

@@ -85,6 +85,8 @@ RunRecord make_run_record(const ConveyorCase& c, const ConveyorResult& r) {
       {"batches", static_cast<double>(r.mass_flow.estimate.batches)},
       {"confidence", c.confidence},
       {"lag1_batch_correlation", r.mass_flow.estimate.lag1_batch_correlation},
+      {"mean_overlap_ratio", r.mean_overlap_ratio},
+      {"max_overlap_ratio", r.max_overlap_ratio},
   };
   return rec;
 }

@@ -91,6 +91,13 @@ struct FlowSample {
   double fill_ratio = 0.0;            ///< holdup / (ρ_b · free volume of the measured section)
   double load_torque_nm = 0.0;        ///< torque of the particles on the screw about +axis
   double drive_power_w = 0.0;         ///< −load torque · ω (power the drive delivers)
+  double kinetic_energy_j = 0.0;      ///< translational + rotational, of the particles in the system, at the window end
+  std::int64_t contact_count = 0;     ///< particle–particle and particle–wall contacts with a force, at the window end
+  std::int64_t particle_count = 0;    ///< particles in the system (parked ones excluded), at the window end
+  /// Overlap δ/r of the contacts between spheres and of spheres with the screw and the tube, at the window end
+  /// (r of the smaller sphere; geometric overlap of the centres, a JKR neck included): mean and largest.
+  double mean_overlap_ratio = 0.0;
+  double max_overlap_ratio = 0.0;
 };
 
 struct SteadyValue {
@@ -120,7 +127,23 @@ struct ConveyorResult {
   double simulated_time_s = 0.0;
   double achieved_fill_level = 0.0;    ///< periodic: inserted bulk volume / free volume
   std::size_t particles_total = 0;     ///< particles created (active + parked)
+  bool interrupted = false;            ///< stopped after ConveyorRunControl::stop_after_checkpoints (no analysis)
+  double resumed_at_s = -1.0;          ///< time of the checkpoint the run continued from (-1: a fresh run)
+  double mean_overlap_ratio = 0.0;     ///< mean over the steady samples of the sample's mean overlap δ/r
+  double max_overlap_ratio = 0.0;      ///< largest overlap δ/r of any steady sample
 };
+
+/// Overlaps δ/r of touching spheres (r of the smaller one) and of spheres with the screw and with a tube of
+/// radius `tube_radius_m` about the x axis (0: no tube), among the particles with active_by_id[id] != 0; x wraps
+/// with period `period_x_m` > 0. Returns {mean, max, contacts}; {0, 0, 0} without contacts.
+struct OverlapStatistics {
+  double mean_ratio = 0.0;
+  double max_ratio = 0.0;
+  std::size_t contacts = 0;
+};
+OverlapStatistics conveyor_overlaps(const ParticleArrays& particles, const std::vector<unsigned char>& active_by_id,
+                                    const HelicoidScrew& screw, double tube_radius_m, double tube_start_m,
+                                    double tube_end_m, double period_x_m);
 
 /// What the driver shows its observer at every output step.
 struct ConveyorFrame {
@@ -136,6 +159,20 @@ struct ConveyorObserver {
   std::function<void(const ConveyorFrame&)> on_output;  ///< every output step
 };
 
+/// How a run is executed (not what is simulated): threads, checkpoints, resume.
+struct ConveyorRunControl {
+  int threads = 0;                         ///< OpenMP threads of this run (0: the default)
+  /// Write a restart checkpoint every n-th output step (0: never) into checkpoint_dir: the engine's checkpoint
+  /// engine.ckpt plus conveyor.state (screw time, window accumulators, sensors, ledger, factory RNG, parked
+  /// particles, samples so far). The run then continues from the checkpoint it has just written (the engine
+  /// rebuilds its neighbour list on reading), so a run resumed from any of its checkpoints repeats the rest of
+  /// it bit for bit at a fixed thread count.
+  std::size_t checkpoint_every = 0;
+  std::string checkpoint_dir;
+  std::string resume_dir;                  ///< continue from the checkpoint in this directory (same case)
+  std::size_t stop_after_checkpoints = 0;  ///< tests: stop after writing this many checkpoints (0: never)
+};
+
 /// Validates the case (throws InputError naming the key and value).
 void validate_conveyor_case(const ConveyorCase& c);
 /// The screw of the case as the driver builds it (periodic: extended one lead beyond the domain on both sides).
@@ -147,7 +184,9 @@ TriangleMesh conveyor_static_mesh(const ConveyorCase& c);
 /// ρ_b · π/4 (D² − d²) · pitch · |n| [kg/s].
 double plug_flow_bound_kg_s(const ConveyorCase& c);
 
-/// Runs the case. Throws InputError (bad case), ModelError (mass balance), NumericalError (unstable step).
-ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& observer = {});
+/// Runs the case. Throws InputError (bad case), ModelError (mass balance), NumericalError (unstable step),
+/// IoError (checkpoint files).
+ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& observer = {},
+                            const ConveyorRunControl& control = {});
 
 }  // namespace auger::dem

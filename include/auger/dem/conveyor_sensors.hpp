@@ -41,6 +41,16 @@ class CrossingCounter {
   };
   Window take_window();
 
+  /// Everything the counter remembers (for a restart): tracks by id, totals, the open window.
+  struct State {
+    std::vector<Vec3> last;
+    std::vector<unsigned char> tracked;
+    std::int64_t forward_count = 0, backward_count = 0;
+    double forward_mass = 0.0, backward_mass = 0.0, window_forward = 0.0, window_backward = 0.0;
+  };
+  State state() const;
+  void restore(const State& s);
+
  private:
   Vec3 point_, normal_;
   double period_;
@@ -81,6 +91,15 @@ class MassLedger {
   /// Throws ModelError naming the time when inserted ≠ in system + discharged (count exactly, mass to 1e-12).
   void check(std::int64_t in_system_count, double in_system_mass_kg, double time_s) const;
   std::size_t checks() const noexcept { return checks_; }
+  /// Restores the counters of a restart (counts, masses, number of checks so far).
+  void restore(std::int64_t inserted_count, std::int64_t discharged_count, double inserted_mass_kg,
+               double discharged_mass_kg, std::size_t checks) noexcept {
+    inserted_count_ = inserted_count;
+    discharged_count_ = discharged_count;
+    inserted_mass_ = inserted_mass_kg;
+    discharged_mass_ = discharged_mass_kg;
+    checks_ = checks;
+  }
 
  private:
   std::int64_t inserted_count_ = 0, discharged_count_ = 0;

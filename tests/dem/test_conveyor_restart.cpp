@@ -1,0 +1,190 @@
+// Restart equivalence of a conveyor run: a run stopped at a checkpoint and resumed from it ends in the same state
+// as the uninterrupted run with the same checkpoints — every flow sample, the ledger, the residence times, the
+// step count and every particle position bit for bit (fixed thread count) — for the full conveyor (factory RNG,
+// parked and recycled spheres, sensors) and the periodic slice. A damaged or foreign state file is refused.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "auger/core/error.hpp"
+#include "auger/dem/conveyor.hpp"
+
+using namespace auger::dem;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch(const std::string& name) {
+  auto d = fs::temp_directory_path() / ("auger_conveyor_restart_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// The tiny soft-sphere conveyor of test_conveyor.cpp (r = 5 mm, E = 5 MPa), short.
+ConveyorCase tiny(ConveyorMode mode) {
+  ConveyorCase c;
+  c.name = mode == ConveyorMode::full ? "tiny_full" : "tiny_periodic";
+  c.mode = mode;
+  c.periodic_pitches = 1;
+  c.fill_level = 0.3;
+  c.particles.radius_min_m = 0.0045;
+  c.particles.radius_max_m = 0.005;  // a size range, so the recycled spheres' radii matter
+  c.particles.material = Material{"coarse", 1000.0, 5e6, 0.3};
+  c.contacts.wall_material = Material{"steel", 7800.0, 5e6, 0.3};
+  c.contacts.particle_particle.friction = 0.5;
+  c.contacts.particle_wall.friction = 0.4;
+  c.bulk_density_kg_m3 = 600.0;
+  c.speed_rpm = 150.0;
+  c.sample_interval_s = 0.02;
+  c.output_interval_s = 0.04;
+  c.batches = 5;
+  if (mode == ConveyorMode::full) {
+    c.screw.flight_start_m = c.screw.shaft_start_m = c.tube_start_m = 0.0;
+    c.screw.flight_end_m = c.screw.shaft_end_m = c.tube_end_m = 0.15;
+    c.feed_length_m = 0.07;
+    c.hopper.width_m = 0.08;
+    c.hopper.height_m = 0.06;
+    c.hopper.max_per_feed = 40;
+    c.hopper.feed_interval_s = 0.04;
+    c.duration_s = 0.96;
+  } else {
+    c.duration_s = 0.4;
+  }
+  return c;
+}
+
+struct Final {
+  ConveyorResult result;
+  std::map<std::uint32_t, Vec3> position;  // at the last output step, by id
+  std::map<std::uint32_t, Vec3> velocity;
+};
+
+Final run(const ConveyorCase& c, const ConveyorRunControl& control) {
+  Final out;
+  ConveyorObserver obs;
+  obs.on_output = [&](const ConveyorFrame& f) {
+    out.position.clear();
+    out.velocity.clear();
+    for (std::size_t i = 0; i < f.particles->size(); ++i) {
+      out.position[f.particles->id[i]] = f.particles->position_m[i];
+      out.velocity[f.particles->id[i]] = f.particles->velocity_m_s[i];
+    }
+  };
+  out.result = run_conveyor(c, obs, control);
+  return out;
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+void expect_identical(const Final& a, const Final& b) {
+  const ConveyorResult &x = a.result, &y = b.result;
+  EXPECT_EQ(x.steps, y.steps);
+  ASSERT_EQ(x.samples.size(), y.samples.size());
+  for (std::size_t k = 0; k < x.samples.size(); ++k) {
+    const FlowSample &s = x.samples[k], &t = y.samples[k];
+    SCOPED_TRACE("sample " + std::to_string(k));
+    EXPECT_TRUE(same_bits(s.time_s, t.time_s));
+    EXPECT_TRUE(same_bits(s.mass_flow_kg_s, t.mass_flow_kg_s)) << s.mass_flow_kg_s << " vs " << t.mass_flow_kg_s;
+    EXPECT_TRUE(same_bits(s.forward_kg_s, t.forward_kg_s));
+    EXPECT_TRUE(same_bits(s.backflow_kg_s, t.backflow_kg_s));
+    EXPECT_TRUE(same_bits(s.axial_velocity_m_s, t.axial_velocity_m_s));
+    EXPECT_TRUE(same_bits(s.load_torque_nm, t.load_torque_nm));
+    EXPECT_TRUE(same_bits(s.kinetic_energy_j, t.kinetic_energy_j));
+    EXPECT_EQ(s.contact_count, t.contact_count);
+    EXPECT_EQ(s.particle_count, t.particle_count);
+  }
+  EXPECT_TRUE(same_bits(x.mass_flow_kg_s, y.mass_flow_kg_s));
+  EXPECT_TRUE(same_bits(x.mass_flow_ci_kg_s, y.mass_flow_ci_kg_s));
+  EXPECT_EQ(x.ledger.inserted_count(), y.ledger.inserted_count());
+  EXPECT_EQ(x.ledger.discharged_count(), y.ledger.discharged_count());
+  EXPECT_TRUE(same_bits(x.ledger.inserted_mass_kg(), y.ledger.inserted_mass_kg()));
+  EXPECT_EQ(x.ledger.checks(), y.ledger.checks());
+  EXPECT_EQ(x.residence_count, y.residence_count);
+  EXPECT_TRUE(same_bits(x.residence_time_mean_s, y.residence_time_mean_s) ||
+              (std::isnan(x.residence_time_mean_s) && std::isnan(y.residence_time_mean_s)));
+  EXPECT_EQ(x.particles_total, y.particles_total);
+  ASSERT_EQ(a.position.size(), b.position.size());
+  std::size_t differing = 0;
+  for (const auto& [id, p] : a.position) {
+    const Vec3& q = b.position.at(id);
+    const Vec3& v = a.velocity.at(id);
+    const Vec3& w = b.velocity.at(id);
+    if (!same_bits(p.x, q.x) || !same_bits(p.y, q.y) || !same_bits(p.z, q.z) || !same_bits(v.x, w.x) ||
+        !same_bits(v.y, w.y) || !same_bits(v.z, w.z)) {
+      ++differing;
+    }
+  }
+  EXPECT_EQ(differing, 0u) << "particles whose final position or velocity differs";
+}
+
+void check_restart(ConveyorMode mode, std::size_t every, std::size_t stop_after) {
+  const ConveyorCase c = tiny(mode);
+  const fs::path dir_a = scratch(c.name + "_a"), dir_b = scratch(c.name + "_b");
+  ConveyorRunControl uninterrupted;
+  uninterrupted.threads = 1;
+  uninterrupted.checkpoint_every = every;
+  uninterrupted.checkpoint_dir = dir_a.string();
+  const Final a = run(c, uninterrupted);
+  ASSERT_FALSE(a.result.interrupted);
+
+  ConveyorRunControl first = uninterrupted;
+  first.checkpoint_dir = dir_b.string();
+  first.stop_after_checkpoints = stop_after;
+  const Final part = run(c, first);
+  ASSERT_TRUE(part.result.interrupted);
+  EXPECT_LT(part.result.simulated_time_s, c.duration_s);
+  EXPECT_TRUE(fs::exists(dir_b / "engine.ckpt"));
+  EXPECT_TRUE(fs::exists(dir_b / "conveyor.state"));
+
+  ConveyorRunControl second = uninterrupted;
+  second.checkpoint_dir = dir_b.string();
+  second.resume_dir = dir_b.string();
+  const Final b = run(c, second);
+  ASSERT_FALSE(b.result.interrupted);
+  EXPECT_GT(b.result.resumed_at_s, 0.0);
+  expect_identical(a, b);
+  fs::remove_all(dir_a);
+  fs::remove_all(dir_b);
+}
+
+}  // namespace
+
+TEST(ConveyorRestart, FullConveyorResumedMidwayMatchesTheUninterruptedRunBitForBit) {
+  // Checkpoints every 8 output steps (0.32 s); stopped after the second (0.64 s), when spheres have been
+  // discharged, parked and fed again.
+  check_restart(ConveyorMode::full, 8, 2);
+}
+
+TEST(ConveyorRestart, PeriodicSliceResumedMidwayMatchesTheUninterruptedRunBitForBit) {
+  check_restart(ConveyorMode::periodic, 4, 1);
+}
+
+TEST(ConveyorRestart, DamagedOrForeignStateIsRefused) {
+  const ConveyorCase c = tiny(ConveyorMode::periodic);
+  const fs::path dir = scratch("damaged");
+  ConveyorRunControl first;
+  first.threads = 1;
+  first.checkpoint_every = 2;
+  first.checkpoint_dir = dir.string();
+  first.stop_after_checkpoints = 1;
+  ASSERT_TRUE(run_conveyor(c, {}, first).interrupted);
+  // Another case cannot resume it.
+  ConveyorCase other = c;
+  other.name = "another_case";
+  ConveyorRunControl resume;
+  resume.resume_dir = dir.string();
+  EXPECT_THROW(run_conveyor(other, {}, resume), auger::InputError);
+  // A truncated state file is an IoError, not a crash or a silent restart.
+  const fs::path state = dir / "conveyor.state";
+  const auto size = fs::file_size(state);
+  fs::resize_file(state, size / 2);
+  EXPECT_THROW(run_conveyor(c, {}, resume), auger::IoError);
+  // No state at all.
+  fs::remove(state);
+  EXPECT_THROW(run_conveyor(c, {}, resume), auger::IoError);
+  fs::remove_all(dir);
+}
