@@ -43,8 +43,8 @@
 #include <map>
 #include <mutex>
 #include <random>
-#include <regex>
 #include <sstream>
+#include <string_view>
 
 #include "auger/core/error.hpp"
 #include "auger/io/atomic_file.hpp"
@@ -76,11 +76,30 @@ std::string show(const Vec3& a) {
 
 /// True when `display` is a local display (":N", ":N.S", "unix:N") whose Unix socket accepts a connection, or a
 /// remote one (host:N, not checked here); false for a local display nobody serves.
+bool all_digits(std::string_view s) {
+  return !s.empty() && s.size() <= 18 && s.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+/// The digits between `prefix` and `suffix` when `name` is exactly prefix + digits + suffix.
+std::optional<std::string> digits_between(std::string_view name, std::string_view prefix, std::string_view suffix) {
+  if (name.size() <= prefix.size() + suffix.size() || name.substr(0, prefix.size()) != prefix ||
+      name.substr(name.size() - suffix.size()) != suffix)
+    return std::nullopt;
+  const std::string_view middle = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  if (!all_digits(middle)) return std::nullopt;
+  return std::string(middle);
+}
+
 bool display_reachable(const std::string& display) {
-  std::smatch m;
-  static const std::regex local_form(R"(^(?:unix)?:(\d+)(?:\.\d+)?$)");
-  if (!std::regex_match(display, m, local_form)) return !display.empty();
-  const std::string socket_path = "/tmp/.X11-unix/X" + m[1].str();
+  // local forms: ":N", ":N.S", "unix:N", "unix:N.S"
+  std::string_view rest = display;
+  if (rest.substr(0, 4) == "unix") rest.remove_prefix(4);
+  if (rest.empty() || rest[0] != ':') return !display.empty();
+  rest.remove_prefix(1);
+  const std::string_view number = rest.substr(0, rest.find('.'));
+  const std::string_view screen = rest.find('.') == std::string_view::npos ? "0" : rest.substr(rest.find('.') + 1);
+  if (!all_digits(number) || !all_digits(screen)) return !display.empty();
+  const std::string socket_path = "/tmp/.X11-unix/X" + std::string(number);
   const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
   if (fd < 0) return false;
   sockaddr_un addr{};
@@ -404,6 +423,9 @@ std::string ensure_render_display() {
 void render_png(const SnapshotScene& scene, const fs::path& png_path) {
   check_scene(scene);
   ensure_render_display();
+  // One picture at a time: VTK's X11 render windows are not meant to be used from several threads at once.
+  static std::mutex render_mutex;
+  std::lock_guard<std::mutex> lock(render_mutex);
 
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(scene.background[0], scene.background[1], scene.background[2]);
@@ -602,15 +624,13 @@ std::vector<RunFrame> list_run_frames(const fs::path& run_dir) {
   if (!fs::is_directory(vtk_dir))
     throw InputError(run_dir.string(), "no VTK frames: the folder " + vtk_dir.string() + " does not exist", fix);
   std::map<std::size_t, RunFrame> frames;
-  static const std::regex particles_name(R"(^particles_(\d+)\.vtp$)");
   for (const auto& entry : fs::directory_iterator(vtk_dir)) {
-    const std::string name = entry.path().filename().string();
-    std::smatch m;
-    if (!std::regex_match(name, m, particles_name)) continue;
+    const auto digits = digits_between(entry.path().filename().string(), "particles_", ".vtp");
+    if (!digits) continue;
     RunFrame f;
-    f.index = static_cast<std::size_t>(std::stoull(m[1].str()));
+    f.index = static_cast<std::size_t>(std::stoull(*digits));
     f.particles = entry.path();
-    f.screw = vtk_dir / ("screw_" + m[1].str() + ".vtp");
+    f.screw = vtk_dir / ("screw_" + *digits + ".vtp");
     frames[f.index] = f;
   }
   if (frames.empty())
@@ -624,16 +644,28 @@ std::vector<RunFrame> list_run_frames(const fs::path& run_dir) {
     } catch (const Error&) {
       text.clear();
     }
-    static const std::regex dataset(
-        R"re(<DataSet\s+timestep="([^"]+)"\s+part="\d+"\s+file="vtk/particles_(\d+)\.vtp")re");
-    for (auto it = std::sregex_iterator(text.begin(), text.end(), dataset); it != std::sregex_iterator(); ++it) {
-      const auto index = static_cast<std::size_t>(std::stoull((*it)[2].str()));
-      const auto found = frames.find(index);
+    // <DataSet timestep="T" part="P" file="vtk/particles_NNNNN.vtp"/>, as write_pvd writes them
+    auto attribute = [](std::string_view tag, std::string_view key) -> std::string {
+      const std::string pattern = " " + std::string(key) + "=\"";
+      const auto at = tag.find(pattern);
+      if (at == std::string_view::npos) return {};
+      const auto begin = at + pattern.size();
+      const auto end = tag.find('"', begin);
+      return end == std::string_view::npos ? std::string() : std::string(tag.substr(begin, end - begin));
+    };
+    const std::string_view all = text;
+    for (std::size_t pos = all.find("<DataSet"); pos != std::string_view::npos; pos = all.find("<DataSet", pos + 1)) {
+      const auto close = all.find('>', pos);
+      if (close == std::string_view::npos) break;
+      const std::string_view tag = all.substr(pos, close - pos);
+      const auto digits = digits_between(attribute(tag, "file"), "vtk/particles_", ".vtp");
+      if (!digits) continue;
+      const auto found = frames.find(static_cast<std::size_t>(std::stoull(*digits)));
       if (found == frames.end()) continue;
+      const std::string t = attribute(tag, "timestep");
       char* end = nullptr;
-      const std::string t = (*it)[1].str();
       const double time = std::strtod(t.c_str(), &end);
-      if (end != t.c_str() && std::isfinite(time)) found->second.time_s = time;
+      if (!t.empty() && end == t.c_str() + t.size() && std::isfinite(time)) found->second.time_s = time;
     }
   }
   std::vector<RunFrame> out;

@@ -76,7 +76,8 @@ Camera camera_fitting_box(const Vec3& box_min, const Vec3& box_max, const Vec3& 
 /// Xvfb is missing or does not start.
 std::string ensure_render_display();
 
-/// Renders `scene` offscreen and writes the PNG atomically (temporary file beside it, then rename). Throws
+/// Renders `scene` offscreen and writes the PNG atomically (temporary file beside it, then rename). Calls from
+/// several threads are serialised (1-2 s of CPU for a 1200 x 700 picture with Mesa's llvmpipe). Throws
 /// InputError for an inconsistent scene (sizes, indices, non-finite values), IoError when no display can be had
 /// or the file cannot be written.
 void render_png(const SnapshotScene& scene, const std::filesystem::path& png_path);
