@@ -325,6 +325,9 @@ DiscrepancyReport analyse_discrepancy(const MeasuredData& data, const Discrepanc
   rep.n = n;
   rep.speed_group = group_by_value(data.speed_rpm, options.speed_resolution_rpm);
   rep.speed_levels = static_cast<std::size_t>(*std::max_element(rep.speed_group.begin(), rep.speed_group.end()) + 1);
+  if (rep.speed_levels < 2)
+    throw InputError(data.source, "every row is at one speed (" + fmt(data.speed_rpm(0)) + " r/min)",
+                     "the analysis compares speeds: measure at 2 or more speeds (4 or more to test a roll-off)");
   rep.replicates = rep.speed_levels < n;
   rep.loo_scheme = rep.replicates ? "leave one speed level out" : "leave one row out";
   const auto holdouts = holdout_groups(rep.speed_group, rep.replicates);
@@ -406,6 +409,8 @@ DiscrepancyReport analyse_discrepancy(const MeasuredData& data, const Discrepanc
               " rows at " + std::to_string(rep.speed_levels) + " speeds: RMSE " + fmt(base.rmse) + " kg/s, " + rep.loo_scheme +
               " RMSE " + fmt(base.loo_rmse) + " kg/s, bias (measured - predicted) " + fmt(base.bias) + " kg/s.");
   for (const auto& p : rep.before.patterns) s.push_back("Residual pattern: " + p + ".");
+  for (const auto& c : rep.candidates)
+    if (!c.applicable) s.push_back("Skipped " + c.name + ": " + c.not_applicable_reason + ".");
   if (rep.chosen == 0) {
     const CandidateResult* best = nullptr;
     for (const auto& c : rep.candidates)

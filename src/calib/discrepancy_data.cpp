@@ -76,6 +76,11 @@ MeasuredData make_measured_data(const std::vector<NamedColumn>& columns, const s
     if (!(rpm.values[i] > 0))
       throw InputError(source + ": row " + std::to_string(i + 1) + ", column 'rpm'",
                        "screw speed must be positive, got " + format_value(rpm.values[i]), "remove standstill rows");
+  for (std::size_t i = 0; i < n; ++i)
+    if (flow.values[i] < 0)
+      throw InputError(source + ": row " + std::to_string(i + 1) + ", column 'mass_flow_kg_s'",
+                       "a measured mass flow cannot be negative, got " + format_value(flow.values[i]) + " kg/s",
+                       "check the sign and unit of the column (kg/s, discharge positive) or delete the row");
   MeasuredData d;
   d.source = source;
   d.baseline_name = baseline_column;

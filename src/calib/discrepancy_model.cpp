@@ -176,4 +176,34 @@ EmbeddedMechanismFit fit_mechanism_in_reduced_model(const MeasuredData& data, co
   return r;
 }
 
+ReducedModelJudgement judge_reduced_against_truth(const ReducedModelCard& card, const std::vector<DemObservation>& held_out,
+                                                  const DiscrepancyOptions& options, const std::string& source) {
+  NamedColumn rpm{std::string(speed_column), {}}, flow{std::string(mass_flow_column), {}};
+  for (const auto& o : held_out) {
+    rpm.values.push_back(o.speed_rpm);
+    flow.values.push_back(o.mass_flow_kg_s);
+  }
+  auto data = make_measured_data({rpm, flow}, "", source);
+  data.baseline_kg_s = reduced_model_baseline(card.parameters, data.speed_rpm);
+  data.baseline_name = "model:" + (card.name.empty() ? std::string("reduced") : card.name);
+  ReducedModelJudgement j;
+  j.report = analyse_discrepancy(data, options);
+  const auto& ch = j.report.chosen_candidate();
+  j.selected = ch.name;
+  j.base_rmse = j.report.baseline.rmse;
+  j.base_loo_rmse = j.report.baseline.loo_rmse;
+  j.extended_rmse = ch.rmse;
+  j.extended_loo_rmse = ch.loo_rmse;
+  j.loo_rmse_reduction_percent = 100 * (1 - ch.loo_rmse / j.report.baseline.loo_rmse);
+  j.summary = j.report.summary;
+  if (ch.name != "none") {
+    j.embedded = fit_mechanism_in_reduced_model(data, card.parameters, ch, options.freedom);
+    j.summary.push_back("In the reduced model: " + j.embedded.note + ".");
+  } else {
+    j.embedded.mechanism = "none";
+    j.embedded.note = "nothing to build in";
+  }
+  return j;
+}
+
 }  // namespace auger::calib

@@ -256,7 +256,7 @@ class LinearCovariateScaling final : public Mechanism {
     if (column_.empty()) {
       std::string names;
       for (const auto& c : candidates_) names += (names.empty() ? "" : " or ") + c;
-      return "needs a " + names + " column";
+      return "needs a " + names + " column, which the data lacks (add the column to test this mechanism)";
     }
     const auto x = column_vector(*d.covariate(column_));
     if (!(x.maxCoeff() > x.minCoeff())) return "column " + column_ + " is constant";

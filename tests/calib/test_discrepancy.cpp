@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 
 #include "auger/calib/discrepancy.hpp"
 #include "auger/core/error.hpp"
@@ -206,18 +207,19 @@ TEST(DiscrepancyInput, FewerRowsThanParametersIsAnInputError) {
   EXPECT_THROW(analyse_discrepancy(d, bad), InputError);
 }
 
-TEST(Discrepancy, OneSpeedLevelStillReportsTheBaselineError) {
-  // Five replicates at one speed: nothing to hold out against, but freedom none needs no fit, so LOO RMSE = RMSE;
-  // the speed-dependent mechanisms are not applicable and nothing can be chosen.
+TEST(Discrepancy, OneSpeedLevelIsBadInput) {
+  // Five replicates at one speed: no mechanism can be told from another and nothing can be held out (issue 7 lists
+  // a single speed as bad input): an InputError that says to measure at more speeds.
   const auto d = make_measured_data({{"rpm", {100, 100, 100, 100, 100}},
                                      {"mass_flow_kg_s", {0.78, 0.79, 0.80, 0.77, 0.78}},
                                      {"sim", {0.80, 0.80, 0.80, 0.80, 0.80}}},
                                     "sim", "one-level");
-  const auto rep = analyse_discrepancy(d);
-  const Eigen::VectorXd e = d.mass_flow_kg_s - d.baseline_kg_s;
-  EXPECT_NEAR(rep.baseline.loo_rmse, std::sqrt(e.squaredNorm() / 5), 1e-12);
-  EXPECT_EQ(rep.speed_levels, 1u);
-  EXPECT_EQ(rep.chosen_candidate().name, "none");
+  try {
+    (void)analyse_discrepancy(d);
+    ADD_FAILURE() << "a single speed was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("2 or more speeds"), std::string::npos) << e.what();
+  }
 }
 
 TEST(Discrepancy, SpeedToleranceGroupsNearbySpeeds) {
@@ -229,4 +231,44 @@ TEST(Discrepancy, SpeedToleranceGroupsNearbySpeeds) {
   EXPECT_EQ(analyse_discrepancy(d, o).speed_levels, 18u);
   o.speed_resolution_rpm = 0.5;
   EXPECT_EQ(analyse_discrepancy(d, o).speed_levels, 9u);
+}
+
+TEST(Discrepancy, BadInputOfTheIssueIsAnInputErrorNamingTheProblem) {
+  // Negative flow (row named), a single speed, too few rows for the freedom, a missing covariate (the effect is
+  // skipped, with the reason in the summary).
+  const auto message = [](const std::function<void()>& f) -> std::string {
+    try {
+      f();
+    } catch (const InputError& e) {
+      return e.what();
+    }
+    return "no error";
+  };
+  const std::vector<double> rpm{60, 80, 100, 120}, sim{0.5, 0.65, 0.8, 0.95};
+  auto m = message([&] { (void)make_measured_data({{"rpm", rpm}, {"mass_flow_kg_s", {0.5, -0.6, 0.8, 0.9}}, {"sim", sim}}, "sim", "f.csv"); });
+  EXPECT_NE(m.find("row 2"), std::string::npos) << m;
+  EXPECT_NE(m.find("negative"), std::string::npos) << m;
+  m = message([&] {
+    (void)analyse_discrepancy(make_measured_data({{"rpm", {100, 100, 100, 100}}, {"mass_flow_kg_s", {0.8, 0.81, 0.79, 0.8}}, {"sim", sim}}, "sim", "f.csv"));
+  });
+  EXPECT_NE(m.find("one speed"), std::string::npos) << m;
+  m = message([&] {
+    DiscrepancyOptions o;
+    o.freedom = BaselineFreedom::scale_and_offset;
+    (void)analyse_discrepancy(make_measured_data({{"rpm", rpm}, {"mass_flow_kg_s", {0.5, 0.6, 0.8, 0.9}}, {"sim", sim}}, "sim", "f.csv"), o);
+  });
+  EXPECT_NE(m.find("4 rows for 2 baseline parameters"), std::string::npos) << m;
+  const auto rep = analyse_discrepancy(
+      make_measured_data({{"rpm", {60, 80, 100, 120, 60, 80, 100, 120}}, {"mass_flow_kg_s", {0.5, 0.66, 0.79, 0.95, 0.51, 0.64, 0.8, 0.96}},
+                          {"sim", {0.5, 0.65, 0.8, 0.95, 0.5, 0.65, 0.8, 0.95}}},
+                         "sim", "f.csv"));
+  bool said = false;
+  for (const auto& s : rep.summary)
+    if (s.find("Skipped bulk_density_drift: needs a hopper_level_m or time_s column") != std::string::npos) said = true;
+  EXPECT_TRUE(said);
+  for (const auto& c : rep.candidates)
+    if (c.name == "moisture_cohesion") {
+      EXPECT_FALSE(c.applicable);
+      EXPECT_NE(c.not_applicable_reason.find("moisture_percent"), std::string::npos);
+    }
 }

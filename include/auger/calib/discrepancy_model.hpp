@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "auger/calib/discrepancy.hpp"
+#include "auger/calib/model_card.hpp"
+#include "auger/calib/reduced_calibration.hpp"
 #include "auger/reduced/compartment_model.hpp"
 
 namespace auger::calib {
@@ -37,5 +39,26 @@ std::string reduced_model_hook(const std::string& mechanism);
 /// in the analysis. `output_level` (the analysis' fit of the same mechanism) supplies start values.
 EmbeddedMechanismFit fit_mechanism_in_reduced_model(const MeasuredData& data, const reduced::ReducedModelParameters& card,
                                                     const CandidateResult& output_level, BaselineFreedom freedom);
+
+/// The reduced model judged against DEM runs it was not calibrated on (`auger study`): the DEM is the measurement.
+struct ReducedModelJudgement {
+  DiscrepancyReport report;             ///< the analysis with the card's steady state as the baseline
+  std::string selected;                 ///< the chosen mechanism, or "none"
+  double base_rmse = 0, base_loo_rmse = 0;          ///< the card alone on the held-out runs, kg/s
+  double extended_rmse = 0, extended_loo_rmse = 0;  ///< with the selected mechanism (output level), kg/s
+  double loo_rmse_reduction_percent = 0;            ///< 100 (1 - extended / base) of the LOO RMSE
+  /// The selected mechanism refitted inside the reduced model (available = false when it has no hook or for none).
+  EmbeddedMechanismFit embedded;
+  std::vector<std::string> summary;     ///< the analysis' sentences plus the in-model refit
+};
+
+/// Treats the DEM runs `held_out` (speeds the card was not calibrated on; mass_flow_kg_s and speed_rpm used, other
+/// outputs ignored) as measured data and runs the discrepancy analysis with the card's steady state as the baseline;
+/// the selected mechanism is then refitted inside the reduced model. `source` names the runs in messages.
+/// Throws InputError when the runs cannot support the analysis (fewer than 3 runs, a single speed, a NaN or negative
+/// flow), ModelError/NumericalError from the model.
+ReducedModelJudgement judge_reduced_against_truth(const ReducedModelCard& card, const std::vector<DemObservation>& held_out,
+                                                  const DiscrepancyOptions& options = {},
+                                                  const std::string& source = "held-out DEM runs");
 
 }  // namespace auger::calib
