@@ -45,4 +45,11 @@ auger_add_fuzzer(fuzz_model_card SOURCES ${_src}/calib/model_card.cpp ${_src}/re
                  ${_src}/reduced/ode.cpp)
 auger_add_fuzzer(fuzz_discrepancy_data SOURCES ${_src}/calib/discrepancy_data.cpp)
 
-add_custom_target(auger_fuzzers DEPENDS fuzz_csv fuzz_card fuzz_study_card fuzz_model_card fuzz_discrepancy_data)
+# The DEM engine's checkpoint reader with the engine sources it needs (OpenMP: clang's libomp).
+auger_add_fuzzer(fuzz_checkpoint SOURCES ${_src}/dem/checkpoint.cpp ${_src}/dem/simulation.cpp
+                 ${_src}/dem/neighbor_list.cpp ${_src}/dem/contact_model.cpp ${_src}/dem/contact_laws.cpp
+                 ${_src}/dem/particles.cpp ${_src}/dem/walls.cpp)
+target_link_libraries(fuzz_checkpoint PRIVATE OpenMP::OpenMP_CXX)
+
+add_custom_target(auger_fuzzers DEPENDS fuzz_csv fuzz_card fuzz_study_card fuzz_model_card fuzz_discrepancy_data
+                  fuzz_checkpoint)
