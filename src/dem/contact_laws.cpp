@@ -46,25 +46,7 @@ double jkr_contact_radius_nothrow(double overlap_m, double r_eff_m, double e_eff
     // Allow round-off right at the turning point; below it no contact exists.
     return overlap_m < delta_turn - 1e-12 * std::abs(delta_turn) ? nan : x_turn * x_turn;
   }
-  // Start: the caller's guess (last step's radius) when given, else a point above the root (x0⁴/R* >= 2|δ| and
-  // x0³ >= 2cR* give f(x0) >= 0). From below the root, one Newton step of a convex increasing f lands above it;
-  // from above, the iterates decrease monotonically to it (quadratically).
-  double x = guess_m > 0.0 ? std::sqrt(guess_m)
-                           : std::max(std::cbrt(2.0 * c * r_eff_m), std::sqrt(std::sqrt(2.0 * r_eff_m * std::abs(overlap_m))));
-  if (x < 1.001 * x_turn) x = std::max(std::cbrt(2.0 * c * r_eff_m), std::sqrt(std::sqrt(2.0 * r_eff_m * std::abs(overlap_m))));
-  for (int iteration = 0; iteration < 100; ++iteration) {
-    const double x3 = x * x * x;
-    const double f = x3 * x / r_eff_m - c * x - overlap_m;
-    const double slope = 4.0 * x3 / r_eff_m - c;
-    if (!(slope > 0.0)) break;  // at the turning point to round-off
-    double next = x - f / slope;
-    if (next < x_turn) next = x_turn;  // safeguard: never leave the stable branch
-    if (std::abs(x - next) <= 1e-15 * x) {
-      x = next;
-      break;
-    }
-    x = next;
-  }
+  const double x = jkr_sqrt_contact_radius(overlap_m, r_eff_m, c, x_turn, guess_m);
   return x * x;
 }
 

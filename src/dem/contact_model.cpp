@@ -3,6 +3,7 @@
 #include "auger/dem/contact_model.hpp"
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "auger/core/error.hpp"
@@ -77,6 +78,17 @@ PairModel build_pair_model(const ContactModelChoice& choice, const Material& mat
     // δ_break/X is universal: with a = k(πγR*²/E*)^{1/3}, δ/X = k² − 2√k. Evaluate with unit scales.
     const double x = jkr_separation_scale(1.0, 1.0, 1.0);
     model.break_off_over_scale = jkr_break_off_overlap(choice.break_off, 1.0, 1.0, 1.0) / x;
+  }
+  // Force-loop constants (see PairModel).
+  model.damping_prefactor = choice.damping == DampingLaw::none ? 0.0 : -2.0 * std::sqrt(5.0 / 6.0) * model.beta;
+  model.tangential_damping_factor = std::sqrt(4.0 * model.g_eff_pa / model.e_eff_pa);
+  if (model.gamma_j_m2 > 0.0) {
+    const double gamma = model.gamma_j_m2, e = model.e_eff_pa, pi = std::numbers::pi;
+    model.jkr_c = std::sqrt(4.0 * pi * gamma / e);
+    model.jkr_turn_coefficient = std::cbrt(model.jkr_c / 4.0);
+    model.jkr_adhesion_coefficient = 4.0 * std::sqrt(pi * gamma * e);
+    model.break_off_coefficient = model.break_off_over_scale * std::cbrt(pi * pi * gamma * gamma / (e * e));
+    model.cap_offset_per_radius = 2.0 * jkr_pull_off_force(1.0, gamma);
   }
   return model;
 }

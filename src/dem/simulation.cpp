@@ -16,7 +16,7 @@
 namespace auger::dem {
 namespace {
 
-bool is_default(const ContactHistory& h) {
+inline bool is_default(const ContactHistory& h) {
   return h.touching == 0 && norm2(h.tangential_spring_m) == 0.0 && norm2(h.rolling_spring_torque_nm) == 0.0;
 }
 
@@ -267,9 +267,7 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
       if (it != saved.end() && it->first == key) pair_history_[k] = a < b ? it->second : flipped(it->second);
     }
   }
-  pair_force_.assign(pairs, Vec3{});
-  pair_torque_first_.assign(pairs, Vec3{});
-  pair_torque_second_.assign(pairs, Vec3{});
+  pair_output_.assign(pairs, PairOutput{});
   ++rebuilds_;
 }
 
@@ -289,13 +287,126 @@ const ContactHistory* Simulation::pair_history(std::uint32_t id_a, std::uint32_t
   return nullptr;
 }
 
+template <bool Cohesive, bool Rolling>
+std::size_t Simulation::pair_forces(double history_dt_s) {
+  // One force per pair into pair_output_ (each pair and its history owned by one thread). Instantiated per
+  // normal law (cohesive or not) and rolling (any or none), chosen once per evaluation: the slot choice is
+  // shared by all pairs, so nothing in the loop switches on it.
+  const std::size_t pairs = list_.pair_count();
+  const std::uint32_t* first = list_.first().data();
+  const std::uint32_t* second = list_.second().data();
+  const Vec3* x = particles_.position_m.data();
+  const Vec3* v = particles_.velocity_m_s.data();
+  const Vec3* w = particles_.angular_velocity_rad_s.data();
+  const double* radius = particles_.radius_m.data();
+  const double* mass = particles_.mass_kg.data();
+  const double* inertia = particles_.inertia_kg_m2.data();
+  const int* material = particles_.material.data();
+  ContactHistory* history_of = pair_history_.data();
+  PairOutput* output = pair_output_.data();
+  const PairModel* models = pair_models_.data();
+  const std::size_t material_count = materials_.size();
+  const bool single_model = material_count == 1;
+  const bool need_rolling_inertia = Rolling && settings_.model.rolling == RollingLaw::epsd;
+  const double dt = history_dt_s;  // spring increments v·dt (0 when re-evaluating the same instant)
+  const double range = particle_range_m_;
+  // Minimum image by one conditional shift per periodic axis: between rebuilds positions are unwrapped by at
+  // most skin/2 and listed pairs are closer than the cutoff (< L/2), so |d| < L and one shift suffices.
+  bool periodic[3];
+  double length[3], half_length[3];
+  for (int axis = 0; axis < 3; ++axis) {
+    periodic[axis] = settings_.box.periodic[axis];
+    length[axis] = settings_.box.hi[axis] - settings_.box.lo[axis];
+    half_length[axis] = 0.5 * length[axis];
+  }
+  auto shift = [&](double& c, int axis) {
+    if (!periodic[axis]) return;
+    if (c > half_length[axis]) c -= length[axis];
+    else if (c < -half_length[axis]) c += length[axis];
+  };
+  std::size_t active = 0;
+#pragma omp parallel reduction(+ : active) if (pairs >= settings_.parallel_threshold)
+  {
+  // R*^{1/3} of the last JKR contact of this thread: one cube root per distinct R* (one in a monodisperse
+  // bed) instead of one per contact; the value is the same either way.
+  double memo_r_eff = -1.0, memo_cbrt_r_eff = 0.0;
+  (void)memo_r_eff;
+  (void)memo_cbrt_r_eff;
+#pragma omp for schedule(static)
+  for (std::ptrdiff_t kk = 0; kk < static_cast<std::ptrdiff_t>(pairs); ++kk) {
+    const std::size_t k = static_cast<std::size_t>(kk);
+    const std::uint32_t i = first[k], j = second[k];
+    Vec3 d = x[i] - x[j];
+    shift(d.x, 0);
+    shift(d.y, 1);
+    shift(d.z, 2);
+    const double dist2 = norm2(d);
+    const double contact_distance = radius[i] + radius[j];
+    const double reach = contact_distance + range;
+    ContactHistory& history = history_of[k];
+    PairOutput& result = output[k];
+    // Cheap rejection: squared distance first, no square root for pairs that do not touch.
+    if (dist2 >= reach * reach || dist2 == 0.0 ||
+        (!Cohesive && dist2 >= contact_distance * contact_distance)) {
+      result = PairOutput{};
+      if (!is_default(history)) history = ContactHistory{};
+      continue;
+    }
+    const double dist = std::sqrt(dist2);
+    const double inverse_dist = 1.0 / dist;
+    ContactKinematics kin;
+    kin.normal = d * inverse_dist;
+    kin.overlap_m = contact_distance - dist;
+    kin.r_eff_m = radius[i] * radius[j] / contact_distance;
+    kin.m_eff_kg = mass[i] * mass[j] / (mass[i] + mass[j]);
+    const double lever_i = radius[i] - 0.5 * kin.overlap_m;
+    const double lever_j = radius[j] - 0.5 * kin.overlap_m;
+    kin.velocity_m_s = (v[i] + cross(w[i], kin.normal * -lever_i)) - (v[j] + cross(w[j], kin.normal * lever_j));
+    if constexpr (Rolling) {
+      kin.angular_velocity_rad_s = w[i] - w[j];
+      if (need_rolling_inertia) {
+        const double ri = inertia[i] + mass[i] * radius[i] * radius[i];
+        const double rj = inertia[j] + mass[j] * radius[j] * radius[j];
+        kin.rolling_inertia_kg_m2 = ri * rj / (ri + rj);
+      }
+    }
+    if constexpr (Cohesive) {
+      if (kin.r_eff_m != memo_r_eff) {
+        memo_r_eff = kin.r_eff_m;
+        memo_cbrt_r_eff = std::cbrt(memo_r_eff);
+      }
+      kin.cbrt_r_eff = memo_cbrt_r_eff;
+    }
+    const PairModel& model = single_model ? models[0] : models[static_cast<std::size_t>(material[i]) * material_count + material[j]];
+    ContactForce out;
+    if (!evaluate_contact(model, kin, dt, history, out)) {
+      result = PairOutput{};
+      continue;
+    }
+    ++active;
+    const Vec3 lever_torque = cross(kin.normal, out.tangential_force_n);
+    result.force_n = out.force_n;
+    result.torque_first_nm = lever_torque * -lever_i;
+    result.torque_second_nm = lever_torque * -lever_j;
+    if constexpr (Rolling) {
+      result.torque_first_nm += out.rolling_torque_nm;
+      result.torque_second_nm -= out.rolling_torque_nm;
+      if (out.rolling_force_n > 0.0) {  // own-spin rolling friction (EDEM standard), each particle from its own ω
+        const Vec3 roll_i = w[i] - kin.normal * dot(kin.normal, w[i]);
+        const Vec3 roll_j = w[j] - kin.normal * dot(kin.normal, w[j]);
+        result.torque_first_nm -= normalized_or_zero(roll_i) * (out.rolling_force_n * radius[i]);
+        result.torque_second_nm -= normalized_or_zero(roll_j) * (out.rolling_force_n * radius[j]);
+      }
+    }
+  }
+  }
+  return active;
+}
+
 void Simulation::compute_forces(double history_dt_s) {
   for (auto& w : walls_) w->set_time(time_);
   const std::size_t n = particles_.size();
-  const std::size_t pairs = list_.pair_count();
   const std::size_t parallel_threshold = settings_.parallel_threshold;
-  const auto& first = list_.first();
-  const auto& second = list_.second();
   const auto& x = particles_.position_m;
   const auto& v = particles_.velocity_m_s;
   const auto& w = particles_.angular_velocity_rad_s;
@@ -303,55 +414,19 @@ void Simulation::compute_forces(double history_dt_s) {
   const auto& mass = particles_.mass_kg;
   const auto& inertia = particles_.inertia_kg_m2;
   const auto& material = particles_.material;
-  const double dt = history_dt_s;  // spring increments v·dt (0 when re-evaluating the same instant)
-  const Box box = settings_.box;
-  const double range = particle_range_m_;
+  const double dt = history_dt_s;
+
+  // Phase 1: pair forces.
+  bool cohesive = false;
+  for (const PairModel& model : pair_models_) cohesive = cohesive || model.cohesive();
+  const bool rolling = settings_.model.rolling != RollingLaw::none;
   std::size_t active = 0;
-
-  // Phase 1: one force per pair into the pair buffers (each pair and its history owned by one thread).
-#pragma omp parallel for schedule(static) reduction(+ : active) if (pairs >= parallel_threshold)
-  for (std::ptrdiff_t kk = 0; kk < static_cast<std::ptrdiff_t>(pairs); ++kk) {
-    const std::size_t k = static_cast<std::size_t>(kk);
-    const std::uint32_t i = first[k], j = second[k];
-    const Vec3 d = box.minimum_image(x[i] - x[j]);
-    const double dist2 = norm2(d);
-    const double reach = radius[i] + radius[j] + range;
-    ContactHistory& history = pair_history_[k];
-    pair_force_[k] = Vec3{};
-    pair_torque_first_[k] = Vec3{};
-    pair_torque_second_[k] = Vec3{};
-    if (dist2 >= reach * reach || dist2 == 0.0) {
-      if (!is_default(history)) history = ContactHistory{};
-      continue;
-    }
-    const double dist = std::sqrt(dist2);
-    ContactKinematics kin;
-    kin.normal = d / dist;
-    kin.overlap_m = radius[i] + radius[j] - dist;
-    kin.r_eff_m = effective_radius(radius[i], radius[j]);
-    kin.m_eff_kg = effective_mass(mass[i], mass[j]);
-    const double lever_i = radius[i] - 0.5 * kin.overlap_m;
-    const double lever_j = radius[j] - 0.5 * kin.overlap_m;
-    kin.velocity_m_s = (v[i] + cross(w[i], kin.normal * -lever_i)) - (v[j] + cross(w[j], kin.normal * lever_j));
-    kin.angular_velocity_rad_s = w[i] - w[j];
-    const double ri = inertia[i] + mass[i] * radius[i] * radius[i];
-    const double rj = inertia[j] + mass[j] * radius[j] * radius[j];
-    kin.rolling_inertia_kg_m2 = ri * rj / (ri + rj);
-    ContactForce out;
-    if (!evaluate_contact(pair_models_[pair_index(material[i], material[j])], kin, dt, history, out)) continue;
-    ++active;
-    const Vec3 lever_torque = cross(kin.normal, out.tangential_force_n);
-    pair_force_[k] = out.force_n;
-    pair_torque_first_[k] = lever_torque * -lever_i + out.rolling_torque_nm;
-    pair_torque_second_[k] = lever_torque * -lever_j - out.rolling_torque_nm;
-    if (out.rolling_force_n > 0.0) {  // own-spin rolling friction (EDEM standard), each particle from its own ω
-      const Vec3 roll_i = w[i] - kin.normal * dot(kin.normal, w[i]);
-      const Vec3 roll_j = w[j] - kin.normal * dot(kin.normal, w[j]);
-      pair_torque_first_[k] -= normalized_or_zero(roll_i) * (out.rolling_force_n * radius[i]);
-      pair_torque_second_[k] -= normalized_or_zero(roll_j) * (out.rolling_force_n * radius[j]);
-    }
+  if (cohesive) {
+    active = rolling ? pair_forces<true, true>(dt) : pair_forces<true, false>(dt);
+  } else {
+    active = rolling ? pair_forces<false, true>(dt) : pair_forces<false, false>(dt);
   }
-
+  active_pair_contacts_ = active;
   // Phase 2: per particle, gather pair forces, add gravity and wall contacts.
   const auto& offset = list_.incident_offset();
   const auto& incident = list_.incident();
@@ -389,14 +464,11 @@ void Simulation::compute_forces(double history_dt_s) {
       Vec3 t{};
       for (std::uint32_t e = offset[i]; e < offset[i + 1]; ++e) {
         const std::uint32_t entry = incident[e];
-        const std::uint32_t k = entry >> 1;
-        if ((entry & 1U) == 0U) {
-          f += pair_force_[k];
-          t += pair_torque_first_[k];
-        } else {
-          f -= pair_force_[k];
-          t += pair_torque_second_[k];
-        }
+        const PairOutput& pair = pair_output_[entry >> 1];
+        // Branch-free (the side bit is unpredictable): a + (−1)·b is exactly a − b in IEEE arithmetic.
+        const bool second_side = (entry & 1U) != 0U;
+        f += pair.force_n * (second_side ? -1.0 : 1.0);
+        t += second_side ? pair.torque_second_nm : pair.torque_first_nm;
       }
       if (wall_count > 0) try {
         std::uint32_t* keys = &wall_slot_key_[i * wall_slots];
@@ -451,7 +523,9 @@ void Simulation::compute_forces(double history_dt_s) {
             local_loads[wi].torque_about_origin_nm -= cross(c.point, out.force_n);
           }
         }
-        for (int s = 0; s < wall_slots; ++s) {
+        bool any_key = false;
+        for (int s = 0; s < wall_slots; ++s) any_key = any_key || keys[s] != 0U;
+        if (any_key) for (int s = 0; s < wall_slots; ++s) {
           if (keys[s] != 0U && (!(seen & (1U << s)) || is_default(slots[s]))) {
             keys[s] = 0U;
             slots[s] = ContactHistory{};
@@ -488,16 +562,25 @@ void Simulation::step() {
   const auto& inertia = particles_.inertia_kg_m2;
   const double dt = dt_;
   const std::size_t parallel_threshold = settings_.parallel_threshold;
-  // Velocity Verlet (Swope et al. 1982): half kick, drift, forces, half kick. Spheres: ω̇ = τ/I.
-#pragma omp parallel for schedule(static) if (n >= parallel_threshold)
+  // Velocity Verlet (Swope et al. 1982): half kick, drift, forces, half kick. Spheres: ω̇ = τ/I. The drift
+  // also finds the largest displacement since the last list build (the list's needs_rebuild, fused and
+  // parallel).
+  const auto& reference = list_.reference_positions();
+  const bool have_reference = reference.size() == n;
+  double max_displacement2 = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : max_displacement2) if (n >= parallel_threshold)
   for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     v[i] += f[i] * (half / m[i]);
     w[i] += t[i] * (half / inertia[i]);
     x[i] += v[i] * dt;
+    if (have_reference) max_displacement2 = std::max(max_displacement2, norm2(x[i] - reference[i]));
   }
   time_ += dt_;
-  if (force_rebuild_ || list_.needs_rebuild(x)) {
+  const double skin = list_.skin();
+  // Same test as NeighborList::needs_rebuild: some particle moved more than skin/2 (NaN compares false, and
+  // is caught by the finite check below).
+  if (force_rebuild_ || !have_reference || max_displacement2 > 0.25 * skin * skin) {
     const bool periodic_sort = settings_.sort_every_rebuilds > 0 &&
                                rebuilds_ % static_cast<std::size_t>(settings_.sort_every_rebuilds) == 0;
     rebuild(force_sort_ || periodic_sort);

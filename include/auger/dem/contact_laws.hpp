@@ -2,6 +2,7 @@
 // Stateless contact kernels of the DEM engine: mixing rules, Hertz and JKR normal laws, restitution damping,
 // Mindlin tangential stiffness, rolling-resistance stiffness. Every function takes SI quantities and is cheap
 // enough to call in the pair loop. Sources are cited next to each formula; see docs/dem.md.
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -75,6 +76,36 @@ double contact_radius_from_overlap(double overlap_m, double r_eff_m, double e_ef
 /// the previous step) warm-starts the Newton iteration.
 double jkr_contact_radius_nothrow(double overlap_m, double r_eff_m, double e_eff_pa, double gamma_j_m2,
                                   double guess_m = 0.0) noexcept;
+
+/// Newton core of the stable-branch JKR solve, without argument checks, for the force loop: returns x = √a
+/// for overlap δ >= δ_turn, with c = √(4πγ/E*) and x_turn = (cR*/4)^{1/3} precomputed by the caller and
+/// `guess_m` > 0 the previous contact radius (or 0). f(x) = x⁴/R* − c·x − δ is convex and increasing for
+/// x >= x_turn, so Newton from above the root decreases monotonically to it, and one step from below lands
+/// above it; the safeguard keeps the iterate on the stable branch.
+inline double jkr_sqrt_contact_radius(double overlap_m, double r_eff_m, double c, double x_turn,
+                                      double guess_m) noexcept {
+  const double inv_r = 1.0 / r_eff_m;
+  double x = 0.0;
+  if (guess_m > 0.0) x = std::sqrt(guess_m);
+  if (!(x >= 1.001 * x_turn)) {
+    // A point above the root: x0⁴/R* >= 2|δ| and x0³ >= 2cR* give f(x0) >= 0.
+    x = std::max(std::cbrt(2.0 * c * r_eff_m), std::sqrt(std::sqrt(2.0 * r_eff_m * std::abs(overlap_m))));
+  }
+  for (int iteration = 0; iteration < 100; ++iteration) {
+    const double x3 = x * x * x;
+    const double f = x3 * x * inv_r - c * x - overlap_m;
+    const double slope = 4.0 * x3 * inv_r - c;
+    if (!(slope > 0.0)) break;  // at the turning point to round-off
+    double next = x - f / slope;
+    if (next < x_turn) next = x_turn;  // safeguard: never leave the stable branch
+    if (std::abs(x - next) <= 1e-15 * x) {
+      x = next;
+      break;
+    }
+    x = next;
+  }
+  return x;
+}
 
 /// Pull-off (force minimum) magnitude F_c = 3πγR* = (3/2)πwR*  [N].
 inline double jkr_pull_off_force(double r_eff_m, double gamma_j_m2) { return 3.0 * std::numbers::pi * gamma_j_m2 * r_eff_m; }

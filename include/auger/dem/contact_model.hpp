@@ -82,6 +82,15 @@ struct PairModel {
   double gamma_j_m2 = 0.0;      ///< γ (0 for Hertz)
   double rolling_damping_ratio = 0.0;
   double break_off_over_scale = 0.0;  ///< δ_break / X (<= 0), X = (π²γ²R*/E*²)^{1/3}
+  // Constants of the force loop, precomputed by build_pair_model (a hand-made PairModel leaves them 0 and must
+  // not be passed to evaluate_contact).
+  double damping_prefactor = 0.0;        ///< −2√(5/6)·β (>= 0): η = prefactor·√(S·m*)
+  double tangential_damping_factor = 0.0;  ///< √(8G*/(2E*)) = η_t/η_n at the same contact radius
+  double jkr_c = 0.0;                    ///< c = √(4πγ/E*) of δ = a²/R* − c√a  [m^{1/2}]
+  double jkr_turn_coefficient = 0.0;     ///< (c/4)^{1/3}: √a at the turning point = coefficient·R*^{1/3}
+  double jkr_adhesion_coefficient = 0.0;  ///< 4√(πγE*): adhesive force = coefficient·a^{3/2}  [N/m^{3/2}]
+  double break_off_coefficient = 0.0;    ///< δ_break = coefficient·R*^{1/3} (<= 0)  [m^{2/3}]
+  double cap_offset_per_radius = 0.0;    ///< 2F_c/R* = 6πγ for the Thornton friction cap  [N/m]
 
   bool cohesive() const noexcept { return choice.normal == NormalLaw::jkr && gamma_j_m2 > 0.0; }
   /// Overlap at which the contact breaks (<= 0) for effective radius R*  [m].
@@ -112,6 +121,7 @@ struct ContactKinematics {
   Vec3 velocity_m_s;                 ///< velocity of i's contact point relative to j's (rotation included)
   Vec3 angular_velocity_rad_s;       ///< ω_i − ω_j
   double rolling_inertia_kg_m2 = 0.0;  ///< I_r for EPSD damping: 1/I_r = Σ 1/(I_k + m_k r_k²)
+  double cbrt_r_eff = 0.0;           ///< R*^{1/3} when the caller knows it (JKR), else 0 (computed)
 };
 
 /// Force and rolling torque on i from one contact; j receives the opposite.
@@ -125,43 +135,54 @@ struct ContactForce {
 
 /// Evaluates one contact, updating its history. Returns false (history reset, force zero) when there is no
 /// contact. `dt_s` is the time step used to integrate the springs.
-inline bool evaluate_contact(const PairModel& model, const ContactKinematics& k, double dt_s, ContactHistory& history,
+#if defined(__GNUC__)
+#define AUGER_DEM_ALWAYS_INLINE [[gnu::always_inline]]
+#else
+#define AUGER_DEM_ALWAYS_INLINE
+#endif
+/// (Always inlined: in the force loops the compiler then keeps the kinematics in registers and drops the
+/// branches on slots the model does not use.)
+AUGER_DEM_ALWAYS_INLINE inline bool evaluate_contact(const PairModel& model, const ContactKinematics& k, double dt_s, ContactHistory& history,
                              ContactForce& out) {
   const bool jkr = model.cohesive();
-  double a = 0.0;
+  double a = 0.0, repulsive = 0.0, elastic = 0.0;
   if (jkr) {
     if (history.touching == 0 && k.overlap_m < 0.0) return false;  // not yet touched
-    if (k.overlap_m < model.break_off_overlap(k.r_eff_m)) {        // separated beyond break-off
+    const double cbrt_r = k.cbrt_r_eff > 0.0 ? k.cbrt_r_eff : std::cbrt(k.r_eff_m);
+    if (k.overlap_m < model.break_off_coefficient * cbrt_r) {      // separated beyond break-off
       history = ContactHistory{};
       return false;
     }
     history.touching = 1;
-    a = jkr_contact_radius_nothrow(k.overlap_m, k.r_eff_m, model.e_eff_pa, model.gamma_j_m2, history.contact_radius_m);
+    // x = √a on the stable branch, warm-started from the last step's radius (jkr_contact_radius_nothrow
+    // without its argument checks: the model was validated when it was built).
+    const double x = jkr_sqrt_contact_radius(k.overlap_m, k.r_eff_m, model.jkr_c,
+                                             model.jkr_turn_coefficient * cbrt_r, history.contact_radius_m);
+    a = x * x;
     history.contact_radius_m = a;
+    repulsive = jkr_repulsive_force_from_radius(a, k.r_eff_m, model.e_eff_pa);
+    elastic = repulsive - model.jkr_adhesion_coefficient * a * x;  // JKR: 4E*a³/(3R*) − 4√(πγE*)a^{3/2}
   } else {
     if (k.overlap_m <= 0.0) {
       history = ContactHistory{};
       return false;
     }
     a = std::sqrt(k.r_eff_m * k.overlap_m);
+    // Hertz: 4E*a³/(3R*) with a² = R*δ, i.e. (4/3)E*·a·δ = (4/3)E*√R*δ^{3/2}.
+    repulsive = 4.0 / 3.0 * model.e_eff_pa * a * k.overlap_m;
+    elastic = repulsive;
   }
   const Vec3& n = k.normal;
-  // Normal: elastic part from the contact radius (Hertz: 4E*a³/(3R*) = (4/3)E*√R*δ^{3/2}).
-  const double repulsive = jkr_repulsive_force_from_radius(a, k.r_eff_m, model.e_eff_pa);
-  double elastic = repulsive;
-  if (jkr) elastic -= 4.0 * std::sqrt(std::numbers::pi * model.gamma_j_m2 * model.e_eff_pa) * a * std::sqrt(a);
-  const double normal_stiffness = normal_stiffness_from_radius(a, model.e_eff_pa);
   const double v_n = dot(k.velocity_m_s, n);
-  double eta_n = 0.0;
-  if (model.choice.damping != DampingLaw::none) {
-    eta_n = restitution_damping_coefficient(model.beta, normal_stiffness, k.m_eff_kg);
-  }
+  // Restitution damping on the elastic stiffness S_n = 2E*a; the tangential coefficient on S_t = 8G*a is the
+  // normal one times √(S_t/S_n).
+  const double eta_n = model.damping_prefactor * std::sqrt(normal_stiffness_from_radius(a, model.e_eff_pa) * k.m_eff_kg);
   const double f_n = elastic - eta_n * v_n;
   // Normal force that caps friction and rolling resistance (>= 0).
   double cap_normal = elastic;
   if (jkr) {
     cap_normal = model.choice.friction_cap == FrictionCap::thornton_offset
-                     ? elastic + 2.0 * jkr_pull_off_force(k.r_eff_m, model.gamma_j_m2)
+                     ? elastic + model.cap_offset_per_radius * k.r_eff_m
                      : repulsive;
   }
   if (cap_normal < 0.0) cap_normal = 0.0;
@@ -177,10 +198,7 @@ inline bool evaluate_contact(const PairModel& model, const ContactKinematics& k,
     const Vec3 v_t = k.velocity_m_s - n * v_n;
     xi += v_t * dt_s;
     const double s_t = tangential_stiffness_from_radius(a, model.g_eff_pa);
-    double eta_t = 0.0;
-    if (model.choice.damping != DampingLaw::none) {
-      eta_t = restitution_damping_coefficient(model.beta, s_t, k.m_eff_kg);
-    }
+    const double eta_t = eta_n * model.tangential_damping_factor;
     f_t = -s_t * xi - eta_t * v_t;
     const double limit = model.friction * cap_normal;
     const double f_t_length2 = norm2(f_t);
@@ -210,7 +228,7 @@ inline bool evaluate_contact(const PairModel& model, const ContactKinematics& k,
       m_k -= n * dot(n, m_k);
       const double new_length2 = norm2(m_k);
       if (new_length2 > 0.0) m_k *= std::sqrt(old_length2 / new_length2);
-      const double k_r = rolling_stiffness(normal_stiffness, model.rolling_friction, k.r_eff_m);
+      const double k_r = rolling_stiffness(normal_stiffness_from_radius(a, model.e_eff_pa), model.rolling_friction, k.r_eff_m);
       m_k -= omega_roll * (k_r * dt_s);
       const double m_length2 = norm2(m_k);
       if (m_length2 > torque_limit * torque_limit) {

@@ -61,6 +61,8 @@ class NeighborList {
   const std::vector<std::uint32_t>& incident_offset() const noexcept { return incident_offset_; }
   const std::vector<std::uint32_t>& incident() const noexcept { return incident_; }
   double skin() const noexcept { return skin_; }
+  /// Positions at the last build (the reference of needs_rebuild).
+  const std::vector<Vec3>& reference_positions() const noexcept { return reference_positions_; }
 
  private:
   std::vector<std::uint32_t> first_, second_;

@@ -85,6 +85,8 @@ class Simulation {
   std::size_t pair_count() const noexcept { return list_.pair_count(); }
   /// Number of particle–particle and particle–wall contacts with a force in the last evaluation.
   std::size_t active_contacts() const noexcept { return active_contacts_; }
+  /// Number of particle–particle contacts with a force in the last evaluation (walls excluded).
+  std::size_t active_pair_contacts() const noexcept { return active_pair_contacts_; }
   double kinetic_energy_j() const;
   /// History of the contact between two particles (by persistent id), or nullptr if none is stored.
   const ContactHistory* pair_history(std::uint32_t id_a, std::uint32_t id_b) const;
@@ -122,7 +124,15 @@ class Simulation {
   ParticleArrays particles_;
   NeighborList list_;
   std::vector<ContactHistory> pair_history_;   // parallel to the list's pairs
-  std::vector<Vec3> pair_force_, pair_torque_first_, pair_torque_second_;
+  /// Result of one pair in the last force evaluation: force on the first particle (the second gets −force)
+  /// and the torques on each; zero for pairs that do not touch. One record per pair, so the per-particle
+  /// gather reads one contiguous block.
+  struct PairOutput {
+    Vec3 force_n, torque_first_nm, torque_second_nm;
+  };
+  template <bool Cohesive, bool Rolling>
+  std::size_t pair_forces(double history_dt_s);
+  std::vector<PairOutput> pair_output_;  // parallel to the list's pairs
   // Wall-contact history: fixed slots per particle, keyed by wall·2^16 + patch + 1 (0 = free).
   static constexpr int wall_slots = 6;
   std::vector<std::uint32_t> wall_slot_key_;
@@ -141,6 +151,7 @@ class Simulation {
   std::uint32_t next_id_ = 0;
   std::size_t rebuilds_ = 0;
   std::size_t active_contacts_ = 0;
+  std::size_t active_pair_contacts_ = 0;
   bool initialized_ = false;
   bool force_rebuild_ = false;
   bool force_sort_ = false;

@@ -1,0 +1,4 @@
+# Benchmarks (not tests): executables only, run by hand or by the side-by-side scripts.
+if(AUGER_BUILD_BENCH)
+  add_subdirectory(packed_bed)
+endif()

@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# Side-by-side throughput of auger and LAMMPS on the packed bed of issue #3 (same bed, same model, same
+# thread/rank count), alternating the two codes run by run so that machine load hits both alike.
+# Not part of the test suite. See README.md in this directory.
+#
+# Usage: run_vs_lammps.sh [options]
+#   --auger PATH        auger executable (default: build/release/auger, else build/ci/auger)
+#   --inputs DIR        LAMMPS inputs settle.in and bench.in (default: /work/shared/benchmarks/lammps)
+#   --scratch DIR       work directory for LAMMPS data/logs and the auger bed cache (default: /tmp/auger-vs-lammps)
+#   --sizes "20k 100k"  beds (20k = 32x32x20, 100k = 71x71x20)
+#   --models "hertz jkr"
+#   --threads "1 2"     OpenMP threads for auger = MPI ranks for LAMMPS
+#   --repeats N         alternating repetitions per configuration (default 3)
+#   --steps N           timed steps per auger run (default 2000, as bench.in)
+set -euo pipefail
+
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+root="$(cd "$here/../../.." && pwd)"
+auger=""
+inputs="/work/shared/benchmarks/lammps"
+scratch="${TMPDIR:-/tmp}/auger-vs-lammps"
+sizes="20k 100k"
+models="hertz jkr"
+threads_list="1 2"
+repeats=3
+steps=2000
+
+while [[ $# -gt 0 ]]; do
+  case "$1" in
+    --auger) auger="$2"; shift 2 ;;
+    --inputs) inputs="$2"; shift 2 ;;
+    --scratch) scratch="$2"; shift 2 ;;
+    --sizes) sizes="$2"; shift 2 ;;
+    --models) models="$2"; shift 2 ;;
+    --threads) threads_list="$2"; shift 2 ;;
+    --repeats) repeats="$2"; shift 2 ;;
+    --steps) steps="$2"; shift 2 ;;
+    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    *) echo "run_vs_lammps.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
+  esac
+done
+
+if [[ -z "$auger" ]]; then
+  for candidate in "$root/build/release/auger" "$root/build/ci/auger"; do
+    if [[ -x "$candidate" ]]; then auger="$candidate"; break; fi
+  done
+fi
+if [[ -z "$auger" || ! -x "$auger" ]]; then
+  echo "run_vs_lammps.sh: no auger executable; build one (cmake --workflow --preset release) or pass --auger PATH" >&2
+  exit 2
+fi
+if ! command -v lmp > /dev/null; then
+  echo "run_vs_lammps.sh: LAMMPS (lmp) is not installed; install it with: apt-get install -y lammps" >&2
+  exit 2
+fi
+for f in settle.in bench.in; do
+  if [[ ! -f "$inputs/$f" ]]; then
+    echo "run_vs_lammps.sh: $inputs/$f missing; pass --inputs DIR holding settle.in and bench.in" >&2
+    exit 2
+  fi
+done
+
+mkdir -p "$scratch/run" "$scratch/data" "$scratch/auger-cache" "$scratch/logs"
+cp "$inputs/settle.in" "$inputs/bench.in" "$scratch/run/"
+
+particles_of() { case "$1" in 20k) echo 20480 ;; 100k) echo 100820 ;; *) echo "unknown size $1" >&2; exit 2 ;; esac; }
+nxy_of() { case "$1" in 20k) echo 32 ;; 100k) echo 71 ;; esac; }
+
+lammps() {  # lammps RANKS ARGS... (LAMMPS runs one OpenMP thread per rank)
+  local ranks="$1"; shift
+  if [[ "$ranks" == 1 ]]; then
+    OMP_NUM_THREADS=1 lmp "$@"
+  else
+    OMP_NUM_THREADS=1 mpirun --allow-run-as-root --oversubscribe -np "$ranks" lmp "$@"
+  fi
+}
+
+# Settle both beds once (LAMMPS: settle.in on 2 ranks; auger: its own cache of the settled bed).
+for size in $sizes; do
+  if [[ ! -f "$scratch/data/settled_$size.data" ]]; then
+    echo "settling the LAMMPS $size bed (minutes) ..." >&2
+    (cd "$scratch/run" && lammps 2 -in settle.in -var nxy "$(nxy_of "$size")" -var nz 20 -var tag "$size" \
+        -log "$scratch/logs/settle_$size.log" > /dev/null)
+  fi
+  echo "settling (or loading) the auger $size bed ..." >&2
+  "$auger" bench packed-bed --particles "$(particles_of "$size")" --steps 1 --relax-steps 0 \
+      --settled-cache "$scratch/auger-cache" --format json > "$scratch/logs/auger_settle_$size.json"
+done
+
+# One LAMMPS run: particle-steps/s of the faster of bench.in's two timed runs.
+run_lammps() {  # size model ranks log
+  (cd "$scratch/run" && lammps "$3" -in bench.in -var tag "$1" -var model "$2" -log "$4" > /dev/null)
+  # Loop-time lines: relax run (skipped), timed runs 1 and 2, the final "run 0".
+  awk '/^Loop time of/ { ++loops; t = $4; n = $(NF-1); s = $(NF-4); if (loops > 1 && s > 0) { r = n * s / t; if (r > best) best = r } }
+       END { if (best > 0) printf "%.6g\n", best; else print "nan" }' "$4"
+}
+run_auger() {  # size model threads json
+  "$auger" bench packed-bed --particles "$(particles_of "$1")" --model "$2" --threads "$3" --steps "$steps" \
+      --relax-steps 1000 --settled-cache "$scratch/auger-cache" --format json > "$4" 2> /dev/null
+  sed -n 's/.*"particle_steps_per_s": *\([0-9.eE+-]*\).*/\1/p' "$4"
+}
+
+results="$scratch/results.tsv"
+printf 'size\tmodel\tthreads\trepeat\tlammps_ps\tauger_ps\tratio\n' > "$results"
+for size in $sizes; do
+  for model in $models; do
+    for t in $threads_list; do
+      for r in $(seq 1 "$repeats"); do
+        base="$scratch/logs/${size}_${model}_${t}_$r"
+        if (( r % 2 == 1 )); then  # alternate which code goes first
+          l=$(run_lammps "$size" "$model" "$t" "$base.lammps.log"); a=$(run_auger "$size" "$model" "$t" "$base.auger.json")
+        else
+          a=$(run_auger "$size" "$model" "$t" "$base.auger.json"); l=$(run_lammps "$size" "$model" "$t" "$base.lammps.log")
+        fi
+        ratio=$(awk -v a="$a" -v l="$l" 'BEGIN { if (l > 0) printf "%.3f", a / l; else print "nan" }')
+        printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$size" "$model" "$t" "$r" "$l" "$a" "$ratio" | tee -a "$results" >&2
+      done
+    done
+  done
+done
+
+echo
+echo "Packed bed, particle-steps/s (median over $repeats alternating runs; ratio = auger/LAMMPS, min-max over runs)"
+printf '%-5s %-6s %-7s %-12s %-12s %-7s %s\n' size model threads LAMMPS auger ratio "ratio range"
+awk -F'\t' 'NR > 1 { key = $1 "\t" $2 "\t" $3; n[key]++; l[key, n[key]] = $5; a[key, n[key]] = $6; q[key, n[key]] = $7
+                     if (!(key in seen)) { seen[key] = 1; order[++k] = key } }
+  function median(arr, key, m,   i, j, v, tmp) {
+    for (i = 1; i <= m; i++) v[i] = arr[key, i] + 0
+    for (i = 1; i <= m; i++) for (j = i + 1; j <= m; j++) if (v[j] < v[i]) { tmp = v[i]; v[i] = v[j]; v[j] = tmp }
+    return m % 2 ? v[(m + 1) / 2] : 0.5 * (v[m / 2] + v[m / 2 + 1])
+  }
+  END {
+    for (c = 1; c <= k; c++) {
+      key = order[c]; m = n[key]; split(key, f, "\t")
+      lo = 1e300; hi = 0
+      for (i = 1; i <= m; i++) { if (q[key, i] < lo) lo = q[key, i]; if (q[key, i] > hi) hi = q[key, i] }
+      printf "%-5s %-6s %-7s %-12.4g %-12.4g %-7.2f %.2f-%.2f\n", f[1], f[2], f[3], median(l, key, m), median(a, key, m),
+             median(q, key, m), lo, hi
+    }
+  }' "$results"
+echo "raw runs: $results"
