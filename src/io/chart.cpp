@@ -36,11 +36,7 @@ std::string num(double v) { return format_double(v); }
 
 class ScratchDir {
  public:
-  ScratchDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("auger-chart-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
+  ScratchDir() : path_(unique_name()) { fs::create_directories(path_); }
   ~ScratchDir() {
     std::error_code ec;
     fs::remove_all(path_, ec);
@@ -50,6 +46,11 @@ class ScratchDir {
   const fs::path& path() const { return path_; }
 
  private:
+  static fs::path unique_name() {
+    std::random_device rd;
+    return fs::temp_directory_path() / ("auger-chart-" + std::to_string(::getpid()) + "-" + std::to_string(rd()));
+  }
+
   fs::path path_;
 };
 

@@ -371,9 +371,10 @@ Design central_composite(const std::vector<Factor>& factors, CcdAlpha alpha_kind
   const Eigen::MatrixXd cube = two_level_full(k);
   // Rotatability: α = F^{1/4} with F the number of factorial points (Box & Hunter 1957; Montgomery §11.4.2).
   const double alpha = alpha_kind == CcdAlpha::face_centred ? 1.0 : std::pow(static_cast<double>(cube.rows()), 0.25);
-  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(cube.rows() + 2 * k, k);
+  const Eigen::Index kk = k;
+  Eigen::MatrixXd x = Eigen::MatrixXd::Zero(cube.rows() + 2 * kk, kk);
   x.topRows(cube.rows()) = cube;
-  for (int i = 0; i < k; ++i) {
+  for (Eigen::Index i = 0; i < kk; ++i) {
     x(cube.rows() + 2 * i, i) = -alpha;
     x(cube.rows() + 2 * i + 1, i) = alpha;
   }

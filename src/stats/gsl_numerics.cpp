@@ -159,7 +159,7 @@ NonlinearLeastSquaresResult nonlinear_least_squares(const NonlinearLeastSquaresP
   Eigen::VectorXd inv_sv2(sv.size());
   const double cutoff = sv.size() ? sv(0) * 1e-14 : 0.0;
   for (Eigen::Index i = 0; i < sv.size(); ++i) inv_sv2(i) = sv(i) > cutoff ? 1.0 / (sv(i) * sv(i)) : 0.0;
-  const Eigen::MatrixXd V = svd.matrixV();
+  const Eigen::MatrixXd& V = svd.matrixV();
   res.covariance = s2 * V * inv_sv2.asDiagonal() * V.transpose();
   res.std_error = res.covariance.diagonal().cwiseMax(0.0).cwiseSqrt();
   res.correlation = res.covariance;

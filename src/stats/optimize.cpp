@@ -328,6 +328,7 @@ DesirabilityResult optimize_desirability(const std::vector<const RegressionFit*>
       simplex.push_back(options.region.project(v));
     }
     std::vector<double> value;
+    value.reserve(simplex.size());
     for (const auto& v : simplex) value.push_back(-overall(v));
     for (int it = 0; it < 400 * k; ++it) {
       std::vector<std::size_t> order(simplex.size());
