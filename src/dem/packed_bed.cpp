@@ -3,6 +3,7 @@
 
 #include <cctype>
 #include <chrono>
+#include <ctime>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -284,13 +285,16 @@ PackedBedBenchmarkResult run_packed_bed_benchmark(const PackedBedBenchmarkOption
   const std::size_t rebuilds_before = sim->neighbor_rebuilds();
   say("timing " + std::to_string(o.steps) + " steps of " + std::to_string(sim->particles().size()) + " particles (" +
       (o.spec.model == PackedBedModel::jkr ? "jkr" : "hertz") + ", " + std::to_string(r.threads) + " thread(s))");
+  const std::clock_t cpu_start = std::clock();
   const auto start = std::chrono::steady_clock::now();
   sim->run_steps(o.steps);
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  r.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   r.rebuilds = sim->neighbor_rebuilds() - rebuilds_before;
   r.particles = sim->particles().size();
   const double n = static_cast<double>(r.particles);
   r.particle_steps_per_s = r.wall_s > 0.0 ? n * static_cast<double>(o.steps) / r.wall_s : 0.0;
+  r.particle_steps_per_cpu_s = r.cpu_s > 0.0 ? n * static_cast<double>(o.steps) / r.cpu_s : 0.0;
   r.contacts_per_particle = packed_bed_coordination(*sim);
   r.neighbor_pairs_per_particle = static_cast<double>(sim->pair_count()) / n;
   r.time_step_s = sim->time_step_s();

@@ -101,6 +101,10 @@ struct PackedBedBenchmarkResult {
   int threads = 1;
   double wall_s = 0.0;
   double particle_steps_per_s = 0.0;
+  /// Processor time of the timed steps, all threads together (std::clock), and particle-steps per processor
+  /// second: on a loaded machine this is the load-independent figure (compare with LAMMPS's "%CPU use").
+  double cpu_s = 0.0;
+  double particle_steps_per_cpu_s = 0.0;
   double contacts_per_particle = 0.0;        ///< mean particle–particle coordination number at the end
   double neighbor_pairs_per_particle = 0.0;  ///< Verlet-list pairs (half list) per particle
   std::size_t rebuilds = 0;                  ///< list rebuilds during the timed steps

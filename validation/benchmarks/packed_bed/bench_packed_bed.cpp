@@ -29,9 +29,10 @@ int main(int argc, char** argv) {
     o.progress = [](const std::string& line) { std::cerr << "bench_packed_bed: " << line << "\n"; };
     const auto r = auger::dem::run_packed_bed_benchmark(o);
     std::printf("{\"particles\": %zu, \"model\": \"%s\", \"threads\": %d, \"steps\": %zu, \"wall_s\": %.6g, "
-                "\"particle_steps_per_s\": %.6g, \"contacts_per_particle\": %.4f, \"neighbor_pairs_per_particle\": "
+                "\"particle_steps_per_s\": %.6g, \"cpu_s\": %.6g, \"particle_steps_per_cpu_s\": %.6g, \"contacts_per_particle\": %.4f, \"neighbor_pairs_per_particle\": "
                 "%.4f, \"rebuilds\": %zu, \"settle_steps\": %zu, \"settled\": %s}\n",
-                r.particles, argv[2], r.threads, r.steps, r.wall_s, r.particle_steps_per_s, r.contacts_per_particle,
+                r.particles, argv[2], r.threads, r.steps, r.wall_s, r.particle_steps_per_s, r.cpu_s, r.particle_steps_per_cpu_s,
+                r.contacts_per_particle,
                 r.neighbor_pairs_per_particle, r.rebuilds, r.settle.steps, r.settle.settled ? "true" : "false");
     return 0;
   } catch (const std::exception& e) {

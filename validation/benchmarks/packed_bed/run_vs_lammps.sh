@@ -12,6 +12,8 @@
 #   --threads "1 2"     OpenMP threads for auger = MPI ranks for LAMMPS
 #   --repeats N         alternating repetitions per configuration (default 3)
 #   --steps N           timed steps per auger run (default 2000, as bench.in)
+#   --auger-bed KIND    lammps (default): auger starts from LAMMPS's settled data file, so both time the very
+#                       same bed; own: auger settles its own bed (cached under the scratch directory)
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -24,6 +26,7 @@ models="hertz jkr"
 threads_list="1 2"
 repeats=3
 steps=2000
+auger_bed=lammps
 
 while [[ $# -gt 0 ]]; do
   case "$1" in
@@ -35,7 +38,8 @@ while [[ $# -gt 0 ]]; do
     --threads) threads_list="$2"; shift 2 ;;
     --repeats) repeats="$2"; shift 2 ;;
     --steps) steps="$2"; shift 2 ;;
-    -h|--help) sed -n '2,15p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    --auger-bed) auger_bed="$2"; shift 2 ;;
+    -h|--help) sed -n '2,17p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "run_vs_lammps.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
@@ -82,26 +86,36 @@ for size in $sizes; do
     (cd "$scratch/run" && lammps 2 -in settle.in -var nxy "$(nxy_of "$size")" -var nz 20 -var tag "$size" \
         -log "$scratch/logs/settle_$size.log" > /dev/null)
   fi
+  if [[ "$auger_bed" == own ]]; then
   echo "settling (or loading) the auger $size bed ..." >&2
   "$auger" bench packed-bed --particles "$(particles_of "$size")" --steps 1 --relax-steps 0 \
       --settled-cache "$scratch/auger-cache" --format json > "$scratch/logs/auger_settle_$size.json"
+  fi
 done
 
-# One LAMMPS run: particle-steps/s of the faster of bench.in's two timed runs.
+# One LAMMPS run: "WALL CPU" particle-steps/s of the faster of bench.in's two timed runs; CPU = WALL divided by
+# the "%CPU use" LAMMPS prints after the loop (the throughput had each rank a whole core: load-independent).
 run_lammps() {  # size model ranks log
   (cd "$scratch/run" && lammps "$3" -in bench.in -var tag "$1" -var model "$2" -log "$4" > /dev/null)
   # Loop-time lines: relax run (skipped), timed runs 1 and 2, the final "run 0".
-  awk '/^Loop time of/ { ++loops; t = $4; n = $(NF-1); s = $(NF-4); if (loops > 1 && s > 0) { r = n * s / t; if (r > best) best = r } }
-       END { if (best > 0) printf "%.6g\n", best; else print "nan" }' "$4"
+  awk '/^Loop time of/ { ++loops; t = $4; n = $(NF-1); s = $(NF-4); r = (loops > 1 && s > 0) ? n * s / t : 0 }
+       /% CPU use with/ { c = $1 + 0; if (r > best) { best = r; bestc = (c > 0 ? r / (c / 100) : r) }; r = 0 }
+       END { if (best > 0) printf "%.6g %.6g\n", best, bestc; else print "nan nan" }' "$4"
 }
+# One auger run: "WALL CPU", CPU = particle-steps per processor second × threads.
 run_auger() {  # size model threads json
+  local bed=(--settled-cache "$scratch/auger-cache")
+  if [[ "$auger_bed" == lammps ]]; then bed=(--lammps-data "$scratch/data/settled_$1.data"); fi
   "$auger" bench packed-bed --particles "$(particles_of "$1")" --model "$2" --threads "$3" --steps "$steps" \
-      --relax-steps 1000 --settled-cache "$scratch/auger-cache" --format json > "$4" 2> /dev/null
-  sed -n 's/.*"particle_steps_per_s": *\([0-9.eE+-]*\).*/\1/p' "$4"
+      --relax-steps 1000 "${bed[@]}" --format json > "$4" 2> /dev/null
+  local wall cpu
+  wall=$(sed -n 's/.*"particle_steps_per_s": *\([0-9.eE+-]*\).*/\1/p' "$4")
+  cpu=$(sed -n 's/.*"particle_steps_per_cpu_s": *\([0-9.eE+-]*\).*/\1/p' "$4")
+  awk -v w="$wall" -v c="$cpu" -v t="$3" 'BEGIN { printf "%.6g %.6g\n", w, c * t }'
 }
 
 results="$scratch/results.tsv"
-printf 'size\tmodel\tthreads\trepeat\tlammps_ps\tauger_ps\tratio\n' > "$results"
+printf 'size\tmodel\tthreads\trepeat\tlammps_ps\tauger_ps\tratio\tlammps_cpu_ps\tauger_cpu_ps\tcpu_ratio\n' > "$results"
 for size in $sizes; do
   for model in $models; do
     for t in $threads_list; do
@@ -112,30 +126,38 @@ for size in $sizes; do
         else
           a=$(run_auger "$size" "$model" "$t" "$base.auger.json"); l=$(run_lammps "$size" "$model" "$t" "$base.lammps.log")
         fi
-        ratio=$(awk -v a="$a" -v l="$l" 'BEGIN { if (l > 0) printf "%.3f", a / l; else print "nan" }')
-        printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$size" "$model" "$t" "$r" "$l" "$a" "$ratio" | tee -a "$results" >&2
+        read -r lw lc <<< "$l"
+        read -r aw ac <<< "$a"
+        ratio=$(awk -v a="$aw" -v l="$lw" 'BEGIN { if (l > 0) printf "%.3f", a / l; else print "nan" }')
+        cpu_ratio=$(awk -v a="$ac" -v l="$lc" 'BEGIN { if (l > 0) printf "%.3f", a / l; else print "nan" }')
+        printf '%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\t%s\n' "$size" "$model" "$t" "$r" "$lw" "$aw" "$ratio" "$lc" "$ac" \
+          "$cpu_ratio" | tee -a "$results" >&2
       done
     done
   done
 done
 
 echo
-echo "Packed bed, particle-steps/s (median over $repeats alternating runs; ratio = auger/LAMMPS, min-max over runs)"
-printf '%-5s %-6s %-7s %-12s %-12s %-7s %s\n' size model threads LAMMPS auger ratio "ratio range"
-awk -F'\t' 'NR > 1 { key = $1 "\t" $2 "\t" $3; n[key]++; l[key, n[key]] = $5; a[key, n[key]] = $6; q[key, n[key]] = $7
+echo "Packed bed, particle-steps/s (median over $repeats alternating runs; ratio = auger/LAMMPS with its min-max;"
+echo "cpu = throughput per whole core, from each code's processor time: the load-independent comparison)"
+printf '%-5s %-6s %-7s %-10s %-10s %-6s %-11s %-10s %-10s %-6s\n' size model threads LAMMPS auger ratio range \
+  LAMMPS_cpu auger_cpu ratio
+awk -F'\t' 'NR > 1 { key = $1 "\t" $2 "\t" $3; m = ++n[key]
+                     for (c = 5; c <= 10; c++) v[key, c, m] = $c
                      if (!(key in seen)) { seen[key] = 1; order[++k] = key } }
-  function median(arr, key, m,   i, j, v, tmp) {
-    for (i = 1; i <= m; i++) v[i] = arr[key, i] + 0
-    for (i = 1; i <= m; i++) for (j = i + 1; j <= m; j++) if (v[j] < v[i]) { tmp = v[i]; v[i] = v[j]; v[j] = tmp }
-    return m % 2 ? v[(m + 1) / 2] : 0.5 * (v[m / 2] + v[m / 2 + 1])
+  function median(key, c, m,   i, j, x, tmp) {
+    for (i = 1; i <= m; i++) x[i] = v[key, c, i] + 0
+    for (i = 1; i <= m; i++) for (j = i + 1; j <= m; j++) if (x[j] < x[i]) { tmp = x[i]; x[i] = x[j]; x[j] = tmp }
+    return m % 2 ? x[(m + 1) / 2] : 0.5 * (x[m / 2] + x[m / 2 + 1])
   }
   END {
-    for (c = 1; c <= k; c++) {
-      key = order[c]; m = n[key]; split(key, f, "\t")
+    for (q = 1; q <= k; q++) {
+      key = order[q]; m = n[key]; split(key, f, "\t")
       lo = 1e300; hi = 0
-      for (i = 1; i <= m; i++) { if (q[key, i] < lo) lo = q[key, i]; if (q[key, i] > hi) hi = q[key, i] }
-      printf "%-5s %-6s %-7s %-12.4g %-12.4g %-7.2f %.2f-%.2f\n", f[1], f[2], f[3], median(l, key, m), median(a, key, m),
-             median(q, key, m), lo, hi
+      for (i = 1; i <= m; i++) { r = v[key, 7, i] + 0; if (r < lo) lo = r; if (r > hi) hi = r }
+      printf "%-5s %-6s %-7s %-10.4g %-10.4g %-6.2f %-11s %-10.4g %-10.4g %-6.2f\n", f[1], f[2], f[3],
+             median(key, 5, m), median(key, 6, m), median(key, 7, m), sprintf("%.2f-%.2f", lo, hi),
+             median(key, 8, m), median(key, 9, m), median(key, 10, m)
     }
   }' "$results"
 echo "raw runs: $results"
