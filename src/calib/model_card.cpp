@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <sstream>
 #include <toml++/toml.h>
 #include <vector>
@@ -18,201 +20,294 @@ constexpr std::int64_t kSchemaVersion = 1;
 // for, screw_length_m / pitch_m * cells_per_pitch (the state and Jacobian grow with it).
 constexpr std::size_t kMaxCardBytes = 1u << 20;
 constexpr double kMaxModelCells = 10'000;
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// Field tables: one place lists every key with the member it maps to, for both writing and reading.
+// Field tables: one place lists every key with the member it maps to, its unit, range and meaning; the schema, the
+// writer and the reader are all built from them.
 struct DoubleField {
   const char* key;
   double* value;
-};
-struct BoolField {
-  const char* key;
-  bool* value;
+  const char* unit;
+  double min, max;
+  const char* doc;
 };
 
 std::vector<DoubleField> geometry_fields(reduced::ScrewGeometry& g) {
-  return {{"pitch_m", &g.pitch_m},
-          {"shaft_diameter_m", &g.shaft_diameter_m},
-          {"flight_diameter_m", &g.flight_diameter_m},
-          {"tube_diameter_m", &g.tube_diameter_m},
-          {"feed_length_m", &g.feed_length_m},
-          {"screw_length_m", &g.screw_length_m}};
+  return {{"pitch_m", &g.pitch_m, "m", 0, kInf, "flight pitch p (> 0)"},
+          {"shaft_diameter_m", &g.shaft_diameter_m, "m", 0, kInf, "shaft diameter d_s"},
+          {"flight_diameter_m", &g.flight_diameter_m, "m", 0, kInf, "flight outer diameter D_f (> d_s)"},
+          {"tube_diameter_m", &g.tube_diameter_m, "m", 0, kInf, "tube inner diameter D_t (>= D_f)"},
+          {"feed_length_m", &g.feed_length_m, "m", 0, kInf, "feed (intake) section under the hopper (> 0)"},
+          {"screw_length_m", &g.screw_length_m, "m", 0, kInf,
+           "feed + conveying section (>= feed_length_m; screw_length_m / pitch_m * cells_per_pitch <= 10000)"}};
 }
 std::vector<DoubleField> parameter_fields(reduced::ReducedModelParameters& p) {
-  return {{"bulk_density_kg_m3", &p.bulk_density_kg_m3},
-          {"volumetric_efficiency", &p.volumetric_efficiency},
-          {"fill_efficiency_slope", &p.fill_efficiency_slope},
-          {"max_fill", &p.max_fill},
-          {"intake_time_constant_s", &p.intake_time_constant_s},
-          {"backflow_coefficient", &p.backflow_coefficient}};
+  return {{"bulk_density_kg_m3", &p.bulk_density_kg_m3, "kg/m^3", 0, kInf, "rho_b, loose bulk density (> 0)"},
+          {"volumetric_efficiency", &p.volumetric_efficiency, "", 0, 1.5,
+           "eta0, axial bulk advance per revolution / pitch at low fill (Roberts 1999; > 0)"},
+          {"fill_efficiency_slope", &p.fill_efficiency_slope, "", 0, 1, "c_phi: eta = eta0 (1 - c_phi phi) (< 1)"},
+          {"max_fill", &p.max_fill, "", 0, 1.5, "phi_max, fill the feed cells tend to (fraction of flight volume; > 0)"},
+          {"intake_time_constant_s", &p.intake_time_constant_s, "s", 0, kInf, "tau_in, feed-cell filling time (> 0)"},
+          {"backflow_coefficient", &p.backflow_coefficient, "", 0, kInf,
+           "kappa_b, holdup fraction slipping back per cell passage"}};
 }
 // Keys added after schema version 1 appeared: optional on reading (defaults), always written.
 std::vector<DoubleField> optional_parameter_fields(reduced::ReducedModelParameters& p) {
-  return {{"efficiency_speed_slope", &p.efficiency_speed_slope}, {"reference_speed_rpm", &p.reference_speed_rpm}};
+  return {{"efficiency_speed_slope", &p.efficiency_speed_slope, "", -kInf, kInf,
+           "s_eta: eta0(n) = eta0 + s_eta (n / n_ref - 1)"},
+          {"reference_speed_rpm", &p.reference_speed_rpm, "r/min", 0, kInf, "n_ref of efficiency_speed_slope (> 0)"}};
 }
 struct OptionFields {
   const char* name;
   bool* enabled;
+  const char* doc;
   std::vector<DoubleField> values;
 };
 std::vector<OptionFields> option_fields(reduced::ReducedModelParameters& p) {
   return {{"clearance_leak",
            &p.clearance_leak.enabled,
-           {{"leak_mass_flow_kg_s", &p.clearance_leak.leak_mass_flow_kg_s}, {"half_fill", &p.clearance_leak.half_fill}}},
+           "speed-independent leak back through the flight-tube clearance, q_L phi / (phi + phi_h)",
+           {{"leak_mass_flow_kg_s", &p.clearance_leak.leak_mass_flow_kg_s, "kg/s", 0, kInf, "q_L"},
+            {"half_fill", &p.clearance_leak.half_fill, "", 0, kInf, "phi_h, fill of half leak (> 0)"}}},
           {"intake_saturation",
            &p.intake_saturation.enabled,
-           {{"max_intake_mass_flow_kg_s", &p.intake_saturation.max_intake_mass_flow_kg_s}}},
+           "hopper discharge limit q -> q / (1 + |q| / q_max)",
+           {{"max_intake_mass_flow_kg_s", &p.intake_saturation.max_intake_mass_flow_kg_s, "kg/s", 0, kInf,
+             "q_max over the feed section (> 0)"}}},
           {"centrifugal_roll_off",
            &p.centrifugal_roll_off.enabled,
-           {{"critical_froude", &p.centrifugal_roll_off.critical_froude},
-            {"strength", &p.centrifugal_roll_off.strength}}},
+           "eta *= 1 / (1 + c (Fr - Fr_c)^2) above Fr_c, Fr = omega^2 R / g",
+           {{"critical_froude", &p.centrifugal_roll_off.critical_froude, "", 0, kInf, "Fr_c (> 0)"},
+            {"strength", &p.centrifugal_roll_off.strength, "", 0, kInf, "c"}}},
           {"bulk_density_drift",
            &p.bulk_density_drift.enabled,
-           {{"aeration_coefficient", &p.bulk_density_drift.aeration_coefficient}}}};
+           "aeration at speed, rho_b,eff = rho_b / (1 + c_a Fr)",
+           {{"aeration_coefficient", &p.bulk_density_drift.aeration_coefficient, "", -1, kInf, "c_a (> -1)"}}}};
 }
 
-// Rejects keys of `table` not in `allowed`, suggesting the closest allowed key.
-void check_keys(const toml::table& table, const std::vector<std::string>& allowed, const std::string& where) {
-  for (const auto& [key, node] : table) {
-    const std::string k(key.str());
-    if (std::find(allowed.begin(), allowed.end(), k) == allowed.end()) {
-      const std::string guess = closest_match(k, allowed);
-      throw InputError(where, "unknown key '" + k + "'",
-                       guess.empty() ? "remove it" : "did you mean '" + guess + "'?");
-    }
+struct ProvenanceField {
+  const char* key;
+  std::string ModelCardProvenance::*member;
+  const char* doc;
+};
+const std::vector<ProvenanceField>& provenance_fields() {
+  static const std::vector<ProvenanceField> fields = {
+      {"source", &ModelCardProvenance::source, "where the parameters come from"},
+      {"method", &ModelCardProvenance::method, "how they were obtained (closures, fit)"},
+      {"date", &ModelCardProvenance::date, "ISO 8601 date"},
+      {"notes", &ModelCardProvenance::notes, "free text (e.g. the calibration report)"},
+      {"truth_table", &ModelCardProvenance::truth_table, "DEM truth table the card was fitted on"},
+      {"truth_sha256", &ModelCardProvenance::truth_sha256, "SHA-256 of the truth table"},
+      {"code_version", &ModelCardProvenance::code_version, "auger version that ran the DEM truth"},
+      {"code_commit", &ModelCardProvenance::code_commit, "git commit that ran the DEM truth"},
+      {"dem_cases", &ModelCardProvenance::dem_cases, "DEM case cards and their SHA-256"},
+      {"fitted_runs", &ModelCardProvenance::fitted_runs, "truth runs used in the fit"},
+      {"held_out_runs", &ModelCardProvenance::held_out_runs, "truth runs held out, with the prediction error"}};
+  return fields;
+}
+
+io::TableSpec build_spec() {
+  ReducedModelCard defaults;
+  reduced::ReducedModelParameters& p = defaults.parameters;
+  io::TableSpec root("", "Reduced screw-throughput model card (auger::reduced; docs/reduced-model.md)");
+  io::TableSpec card("card", "what the file is", false, true);
+  card.string("kind", std::nullopt, {"reduced-model"}, "card type")
+      .string("name", std::string(), {}, "card name")
+      .integer("schema_version", std::nullopt, kSchemaVersion, kSchemaVersion, "card format version");
+  root.table(card);
+  io::TableSpec provenance("provenance", "where the parameters came from");
+  for (const ProvenanceField& f : provenance_fields()) provenance.string(f.key, std::string(), {}, f.doc);
+  root.table(provenance);
+  io::TableSpec geometry("geometry", "screw geometry (all required)", false, true);
+  for (const DoubleField& f : geometry_fields(p.geometry)) geometry.real(f.key, f.unit, std::nullopt, f.min, f.max, f.doc);
+  root.table(geometry);
+  io::TableSpec parameters("parameters", "model parameters at the contact reference point", false, true);
+  parameters.integer("cells_per_pitch", std::nullopt, 1, 64, "k, finite-volume cells per pitch");
+  for (const DoubleField& f : parameter_fields(p)) parameters.real(f.key, f.unit, std::nullopt, f.min, f.max, f.doc);
+  for (const DoubleField& f : optional_parameter_fields(p)) parameters.real(f.key, f.unit, *f.value, f.min, f.max, f.doc);
+  root.table(parameters);
+  io::TableSpec options("options", "named model extensions, each off unless enabled");
+  for (const OptionFields& o : option_fields(p)) {
+    io::TableSpec t(o.name, o.doc);
+    t.boolean("enabled", *o.enabled, "switch the extension on");
+    for (const DoubleField& f : o.values) t.real(f.key, f.unit, *f.value, f.min, f.max, f.doc);
+    options.table(t);
   }
+  root.table(options);
+  io::TableSpec contact("contact", "a DEM contact parameter the parameters depend on (settable with --set)", true);
+  contact.string("name", std::nullopt, {}, "contact parameter name, e.g. friction_pp")
+      .real("reference", "", std::nullopt, -kInf, kInf, "x_ref: [parameters] hold the values at x = x_ref")
+      .real("scale", "", std::nullopt, 0, kInf, "x_scale (> 0): terms are linear in (x - x_ref) / x_scale")
+      .string("unit", std::string(), {}, "unit of the contact parameter");
+  root.table(contact);
+  std::vector<std::string> targets = settable_parameter_names();
+  io::TableSpec term("contact_term", "theta = theta_card + coefficient (x - x_ref) / x_scale", true);
+  term.string("parameter", std::nullopt, targets, "model parameter the term acts on")
+      .string("contact", std::nullopt, {}, "name of a [[contact]]")
+      .real("coefficient", "", std::nullopt, -kInf, kInf, "change of the parameter per unit normalised contact");
+  root.table(term);
+  return root;
 }
 
-const toml::table& sub_table(const toml::table& parent, const char* key, const std::string& where) {
-  const toml::table* t = parent[key].as_table();
-  if (t == nullptr) throw InputError(where, "missing table [" + std::string(key) + "]", "add the table");
-  return *t;
-}
-
-double read_double(const toml::table& t, const char* key, const std::string& where) {
-  const auto node = t[key];
-  if (!node) throw InputError(where, "missing key '" + std::string(key) + "'", "add " + std::string(key) + " = <value>");
-  const std::optional<double> v = node.value<double>();
-  if (!v) throw InputError(where + "." + key, "is not a number", "write a number, e.g. " + std::string(key) + " = 0.5");
-  // TOML allows nan and inf; validate() lets some of them through (e.g. inf >= 0), and they poison the model.
-  if (!std::isfinite(*v))
-    throw InputError(where + "." + key, "is " + format_value(*v) + ", not a finite number", "write a finite number");
-  return *v;
-}
+void insert_real(toml::table& t, const char* key, double value) { t.insert(key, value); }
 
 }  // namespace
+
+const io::TableSpec& reduced_model_card_spec() {
+  static const io::TableSpec spec = build_spec();
+  return spec;
+}
+
+std::vector<std::string> settable_parameter_names() {
+  reduced::ReducedModelParameters p;
+  std::vector<std::string> names;
+  for (const DoubleField& f : parameter_fields(p)) names.emplace_back(f.key);
+  for (const DoubleField& f : optional_parameter_fields(p)) names.emplace_back(f.key);
+  for (const DoubleField& f : geometry_fields(p.geometry)) names.emplace_back(f.key);
+  for (const OptionFields& o : option_fields(p))
+    for (const DoubleField& f : o.values) names.push_back(std::string(o.name) + "." + f.key);
+  return names;
+}
+
+double& settable_parameter(reduced::ReducedModelParameters& p, const std::string& name) {
+  for (const DoubleField& f : parameter_fields(p))
+    if (name == f.key) return *f.value;
+  for (const DoubleField& f : optional_parameter_fields(p))
+    if (name == f.key) return *f.value;
+  for (const DoubleField& f : geometry_fields(p.geometry))
+    if (name == f.key) return *f.value;
+  for (const OptionFields& o : option_fields(p))
+    for (const DoubleField& f : o.values)
+      if (name == std::string(o.name) + "." + f.key) return *f.value;
+  const std::vector<std::string> names = settable_parameter_names();
+  const std::string near = closest_match(name, names);
+  std::string list;
+  for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+  throw InputError("parameter '" + name + "'", "is not a model parameter (settable: " + list + ")",
+                   near.empty() ? "name one of the settable parameters" : "did you mean '" + near + "'?");
+}
+
+reduced::ReducedModelParameters resolve_card_parameters(const ReducedModelCard& card,
+                                                        const std::vector<std::pair<std::string, double>>& settings) {
+  std::map<std::string, double> contact_values;
+  for (const ContactInput& c : card.contacts) contact_values[c.name] = c.reference;
+  std::vector<std::pair<std::string, double>> direct;
+  for (const auto& [name, value] : settings) {
+    if (!std::isfinite(value))
+      throw InputError("setting " + name, "value " + format_value(value) + " is not finite", "give a finite number");
+    auto it = contact_values.find(name);
+    if (it != contact_values.end()) it->second = value;
+    else direct.emplace_back(name, value);
+  }
+  reduced::ReducedModelParameters p = card.parameters;
+  for (const ContactTerm& t : card.contact_terms) {
+    const auto c = std::find_if(card.contacts.begin(), card.contacts.end(),
+                                [&](const ContactInput& in) { return in.name == t.contact; });
+    if (c == card.contacts.end())
+      throw InputError("contact term on " + t.parameter, "names contact '" + t.contact + "', which the card lacks",
+                       "add a [[contact]] with that name");
+    settable_parameter(p, t.parameter) += t.coefficient * (contact_values[c->name] - c->reference) / c->scale;
+  }
+  for (const auto& [name, value] : direct) {
+    try {
+      settable_parameter(p, name) = value;
+    } catch (const InputError& e) {
+      std::string fix = e.fix();
+      if (!card.contacts.empty()) {
+        std::vector<std::string> contacts;
+        for (const ContactInput& c : card.contacts) contacts.push_back(c.name);
+        const std::string near = closest_match(name, contacts);
+        if (!near.empty()) fix = "did you mean the contact parameter '" + near + "'?";
+      }
+      throw InputError(e.where(), e.what_wrong(), fix);
+    }
+  }
+  reduced::validate(p);
+  return p;
+}
 
 std::string format_reduced_model_card(const ReducedModelCard& card_in) {
   ReducedModelCard card = card_in;  // field tables need non-const pointers
   toml::table root;
   root.insert("card", toml::table{{"kind", "reduced-model"}, {"name", card.name}, {"schema_version", kSchemaVersion}});
-  root.insert("provenance", toml::table{{"source", card.provenance.source},
-                                        {"method", card.provenance.method},
-                                        {"date", card.provenance.date},
-                                        {"notes", card.provenance.notes}});
+  toml::table provenance;
+  for (const ProvenanceField& f : provenance_fields()) provenance.insert(f.key, card.provenance.*f.member);
+  root.insert("provenance", provenance);
   toml::table geometry;
-  for (const DoubleField& f : geometry_fields(card.parameters.geometry)) geometry.insert(f.key, *f.value);
+  for (const DoubleField& f : geometry_fields(card.parameters.geometry)) insert_real(geometry, f.key, *f.value);
   root.insert("geometry", geometry);
   toml::table parameters;
   parameters.insert("cells_per_pitch", static_cast<std::int64_t>(card.parameters.cells_per_pitch));
-  for (const DoubleField& f : parameter_fields(card.parameters)) parameters.insert(f.key, *f.value);
-  for (const DoubleField& f : optional_parameter_fields(card.parameters)) parameters.insert(f.key, *f.value);
+  for (const DoubleField& f : parameter_fields(card.parameters)) insert_real(parameters, f.key, *f.value);
+  for (const DoubleField& f : optional_parameter_fields(card.parameters)) insert_real(parameters, f.key, *f.value);
   root.insert("parameters", parameters);
   toml::table options;
   for (const OptionFields& o : option_fields(card.parameters)) {
     toml::table t;
     t.insert("enabled", *o.enabled);
-    for (const DoubleField& f : o.values) t.insert(f.key, *f.value);
+    for (const DoubleField& f : o.values) insert_real(t, f.key, *f.value);
     options.insert(o.name, t);
   }
   root.insert("options", options);
+  if (!card.contacts.empty()) {  // an empty array would not read back as an array of tables
+    toml::array contacts;
+    for (const ContactInput& c : card.contacts)
+      contacts.push_back(toml::table{{"name", c.name}, {"reference", c.reference}, {"scale", c.scale}, {"unit", c.unit}});
+    root.insert("contact", contacts);
+  }
+  if (!card.contact_terms.empty()) {
+    toml::array terms;
+    for (const ContactTerm& t : card.contact_terms)
+      terms.push_back(toml::table{{"parameter", t.parameter}, {"contact", t.contact}, {"coefficient", t.coefficient}});
+    root.insert("contact_term", terms);
+  }
   std::ostringstream out;
   out << "# Reduced screw-throughput model card (auger::reduced); SI units, see docs/reduced-model.md\n" << root << "\n";
   return out.str();
 }
 
 ReducedModelCard parse_reduced_model_card(std::string_view text, const std::string& source_name) {
-  if (text.size() > kMaxCardBytes)
-    throw InputError(source_name, "card is " + std::to_string(text.size()) + " bytes, over the limit of " +
-                                      std::to_string(kMaxCardBytes),
-                     "a reduced-model card is a few kilobytes; check the file");
-  toml::table root;
-  try {
-    root = toml::parse(text, source_name);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream where;
-    where << source_name << ":" << e.source().begin.line << ":" << e.source().begin.column;
-    throw InputError(where.str(), std::string(e.description()), "fix the TOML syntax");
-  }
-  check_keys(root, {"card", "provenance", "geometry", "parameters", "options"}, source_name);
+  io::CardLimits limits;
+  limits.max_bytes = kMaxCardBytes;
+  limits.max_string_length = 256u << 10;  // provenance notes carry the calibration report
+  limits.max_table_array_length = 1000;
+  const io::CardTable root = io::parse_card(std::string(text), source_name, reduced_model_card_spec(), limits);
   ReducedModelCard card;
-  const toml::table& head = sub_table(root, "card", source_name);
-  check_keys(head, {"kind", "name", "schema_version"}, source_name + ":[card]");
-  if (head["kind"].value<std::string>() != std::string("reduced-model")) {
-    throw InputError(source_name + ":[card].kind", "is not \"reduced-model\"", "this reader reads reduced-model cards only");
+  card.name = root.table("card").string("name");
+  const io::CardTable& prov = root.table("provenance");
+  for (const ProvenanceField& f : provenance_fields()) card.provenance.*f.member = prov.string(f.key);
+  const io::CardTable& geometry = root.table("geometry");
+  for (const DoubleField& f : geometry_fields(card.parameters.geometry)) *f.value = geometry.real(f.key);
+  const io::CardTable& parameters = root.table("parameters");
+  card.parameters.cells_per_pitch = static_cast<int>(parameters.integer("cells_per_pitch"));  // range 1..64 checked
+  for (const DoubleField& f : parameter_fields(card.parameters)) *f.value = parameters.real(f.key);
+  for (const DoubleField& f : optional_parameter_fields(card.parameters)) *f.value = parameters.real(f.key);
+  const io::CardTable& options = root.table("options");
+  for (OptionFields& o : option_fields(card.parameters)) {
+    const io::CardTable& t = options.table(o.name);
+    *o.enabled = t.boolean("enabled");
+    for (const DoubleField& f : o.values) *f.value = t.real(f.key);
   }
-  if (head["schema_version"].value<std::int64_t>() != kSchemaVersion) {
-    throw InputError(source_name + ":[card].schema_version",
-                     "is " + std::to_string(head["schema_version"].value_or<std::int64_t>(-1)) + ", expected " +
-                         std::to_string(kSchemaVersion),
-                     "write schema_version = " + std::to_string(kSchemaVersion));
+  for (const io::CardTable& c : root.array("contact")) {
+    ContactInput in{c.string("name"), c.real("reference"), c.real("scale"), c.string("unit")};
+    if (!(in.scale > 0))
+      throw InputError(source_name + ": " + c.path + ".scale", "is " + format_value(in.scale) + ", not > 0",
+                       "give the contact's scale, e.g. half its design range");
+    for (const ContactInput& other : card.contacts)
+      if (other.name == in.name)
+        throw InputError(source_name + ": " + c.path, "contact '" + in.name + "' is declared twice", "remove one");
+    card.contacts.push_back(in);
   }
-  card.name = head["name"].value_or<std::string>("");
-  if (const toml::table* prov = root["provenance"].as_table()) {
-    check_keys(*prov, {"source", "method", "date", "notes"}, source_name + ":[provenance]");
-    card.provenance.source = (*prov)["source"].value_or<std::string>("");
-    card.provenance.method = (*prov)["method"].value_or<std::string>("");
-    card.provenance.date = (*prov)["date"].value_or<std::string>("");
-    card.provenance.notes = (*prov)["notes"].value_or<std::string>("");
-  }
-  const auto keys_of = [](const std::vector<DoubleField>& fields) {
-    std::vector<std::string> keys;
-    for (const DoubleField& f : fields) keys.emplace_back(f.key);
-    return keys;
-  };
-  {
-    const std::string where = source_name + ":[geometry]";
-    const toml::table& t = sub_table(root, "geometry", source_name);
-    const auto fields = geometry_fields(card.parameters.geometry);
-    check_keys(t, keys_of(fields), where);
-    for (const DoubleField& f : fields) *f.value = read_double(t, f.key, where);
-  }
-  {
-    const std::string where = source_name + ":[parameters]";
-    const toml::table& t = sub_table(root, "parameters", source_name);
-    const auto fields = parameter_fields(card.parameters);
-    const auto optional_fields = optional_parameter_fields(card.parameters);
-    std::vector<std::string> allowed = keys_of(fields);
-    for (const std::string& k : keys_of(optional_fields)) allowed.push_back(k);
-    allowed.emplace_back("cells_per_pitch");
-    check_keys(t, allowed, where);
-    for (const DoubleField& f : fields) *f.value = read_double(t, f.key, where);
-    for (const DoubleField& f : optional_fields) {
-      if (t.contains(f.key)) *f.value = read_double(t, f.key, where);
-    }
-    const std::optional<std::int64_t> cells = t["cells_per_pitch"].value<std::int64_t>();
-    if (!cells) throw InputError(where + ".cells_per_pitch", "missing or not an integer", "write cells_per_pitch = 1");
-    if (*cells < 1 || *cells > 64)  // checked before the narrowing to int (4294967297 used to become 1)
-      throw InputError(where + ".cells_per_pitch", "is " + std::to_string(*cells) + ", not in 1..64",
-                       "write cells_per_pitch = 1 (up to 64)");
-    card.parameters.cells_per_pitch = static_cast<int>(*cells);
-  }
-  if (const toml::table* options = root["options"].as_table()) {
-    auto fields = option_fields(card.parameters);
+  for (const io::CardTable& t : root.array("contact_term")) {
+    ContactTerm term{t.string("parameter"), t.string("contact"), t.real("coefficient")};
     std::vector<std::string> names;
-    for (const OptionFields& o : fields) names.emplace_back(o.name);
-    check_keys(*options, names, source_name + ":[options]");
-    for (OptionFields& o : fields) {
-      const toml::table* t = (*options)[o.name].as_table();
-      if (t == nullptr) continue;  // option absent: off, defaults
-      const std::string where = source_name + ":[options." + o.name + "]";
-      std::vector<std::string> allowed = keys_of(o.values);
-      allowed.emplace_back("enabled");
-      check_keys(*t, allowed, where);
-      const std::optional<bool> enabled = (*t)["enabled"].value<bool>();
-      if (!enabled) throw InputError(where + ".enabled", "missing or not true/false", "write enabled = true or false");
-      *o.enabled = *enabled;
-      for (const DoubleField& f : o.values) *f.value = read_double(*t, f.key, where);
+    for (const ContactInput& c : card.contacts) names.push_back(c.name);
+    if (std::find(names.begin(), names.end(), term.contact) == names.end()) {
+      const std::string near = closest_match(term.contact, names);
+      throw InputError(source_name + ": " + t.path + ".contact", "'" + term.contact + "' is not a declared [[contact]]",
+                       near.empty() ? "declare it in a [[contact]] table" : "did you mean '" + near + "'?");
     }
+    card.contact_terms.push_back(term);
   }
   try {
     reduced::validate(card.parameters);

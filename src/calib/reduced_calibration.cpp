@@ -104,6 +104,38 @@ void check_table(const DemTable& table, const CalibrationSetup& setup) {
   }
 }
 
+// The coefficient table of a finished least-squares fit, shared by the steady and the start-up calibration:
+// estimates, standard errors, t-intervals at `confidence_level`, and "identified" = finite standard error at most
+// half of `base_of[i]` (the coefficient's closure base value) and no correlation above 0.98 with another coefficient.
+CalibrationResult result_from_fit(const stats::NonlinearLeastSquaresResult& fit, const CalibrationSetup& setup,
+                                  const std::vector<std::string>& names, const std::vector<double>& base_of,
+                                  int degrees_of_freedom, double confidence_level) {
+  CalibrationResult out;
+  out.setup = setup;
+  out.covariance = fit.covariance;
+  out.correlation = fit.correlation;
+  out.condition_number = fit.condition_number;
+  out.rss = fit.rss;
+  out.degrees_of_freedom = degrees_of_freedom;
+  out.converged = fit.converged;
+  const double t = stats::t_quantile(0.5 * (1.0 + confidence_level), out.degrees_of_freedom);
+  const Eigen::Index p_count = fit.x.size();
+  for (Eigen::Index i = 0; i < p_count; ++i) {
+    FittedCoefficient c;
+    c.name = names[static_cast<std::size_t>(i)];
+    c.estimate = fit.x[i];
+    c.std_error = fit.std_error[i];
+    c.ci_low = c.estimate - t * c.std_error;
+    c.ci_high = c.estimate + t * c.std_error;
+    c.identified = std::isfinite(c.std_error) && c.std_error <= 0.5 * base_of[static_cast<std::size_t>(i)];
+    for (Eigen::Index j = 0; j < p_count; ++j) {
+      if (j != i && std::abs(fit.correlation(i, j)) > 0.98) c.identified = false;
+    }
+    out.coefficients.push_back(c);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string to_string(CalibratedParameter parameter) {
@@ -174,6 +206,27 @@ reduced::ReducedModelParameters CalibrationResult::model_parameters(const std::v
     k += c.contact_terms.size();
   }
   return p;
+}
+
+ReducedModelCard card_from_calibration(const CalibrationResult& result, const std::vector<std::string>& contact_names) {
+  const CalibrationSetup& setup = result.setup;
+  if (setup.contact_reference.size() != contact_names.size() || setup.contact_scale.size() != contact_names.size()) {
+    throw InputError("card_from_calibration",
+                     std::to_string(contact_names.size()) + " contact names for " +
+                         std::to_string(setup.contact_reference.size()) + " fitted contact references",
+                     "pass the DemTable's contact_parameter_names");
+  }
+  ReducedModelCard card;
+  card.parameters = result.model_parameters(setup.contact_reference);
+  for (std::size_t j = 0; j < contact_names.size(); ++j)
+    card.contacts.push_back({contact_names[j], setup.contact_reference[j], setup.contact_scale[j], ""});
+  std::size_t k = 0;
+  for (const ParameterClosure& c : setup.closures) {
+    k += c.speed_term ? 2 : 1;
+    for (std::size_t j : c.contact_terms)
+      card.contact_terms.push_back({to_string(c.parameter), contact_names.at(j), result.coefficients.at(k++).estimate});
+  }
+  return card;
 }
 
 CalibrationResult calibrate_reduced_model(const DemTable& table, const CalibrationSetup& setup_in) {
@@ -317,15 +370,6 @@ CalibrationResult calibrate_reduced_model(const DemTable& table, const Calibrati
   }
   const stats::NonlinearLeastSquaresResult fit = stats::nonlinear_least_squares(problem, x0);
 
-  CalibrationResult out;
-  out.setup = setup;
-  out.covariance = fit.covariance;
-  out.correlation = fit.correlation;
-  out.condition_number = fit.condition_number;
-  out.rss = fit.rss;
-  out.degrees_of_freedom = static_cast<int>(n_count - p_count);
-  out.converged = fit.converged;
-  const double t = stats::t_quantile(0.5 * (1.0 + setup.confidence_level), out.degrees_of_freedom);
   // Scale for "relative" standard errors: each closure's base value.
   std::vector<double> base_of(names.size(), 1.0);
   {
@@ -337,20 +381,8 @@ CalibrationResult calibrate_reduced_model(const DemTable& table, const Calibrati
       k += terms;
     }
   }
-  for (Eigen::Index i = 0; i < p_count; ++i) {
-    FittedCoefficient c;
-    c.name = names[static_cast<std::size_t>(i)];
-    c.estimate = fit.x[i];
-    c.std_error = fit.std_error[i];
-    c.ci_low = c.estimate - t * c.std_error;
-    c.ci_high = c.estimate + t * c.std_error;
-    c.identified = std::isfinite(c.std_error) && c.std_error <= 0.5 * base_of[static_cast<std::size_t>(i)];
-    for (Eigen::Index j = 0; j < p_count; ++j) {
-      if (j != i && std::abs(fit.correlation(i, j)) > 0.98) c.identified = false;
-    }
-    out.coefficients.push_back(c);
-  }
-
+  CalibrationResult out = result_from_fit(fit, setup, names, base_of, static_cast<int>(n_count - p_count),
+                                          setup.confidence_level);
   // A coefficient whose +-1e-3 relative perturbation leaves the model's valid range sits at a bound: its
   // covariance is meaningless (typically the fit slid along an unidentified ridge to the bound).
   std::vector<bool> at_bound(static_cast<std::size_t>(p_count), false);
@@ -525,31 +557,15 @@ CalibrationResult calibrate_start_up(const std::vector<StartUpRun>& runs, const 
   };
   const stats::NonlinearLeastSquaresResult fit = stats::nonlinear_least_squares(problem, x0);
 
-  CalibrationResult out;
-  out.setup = closures;
-  out.covariance = fit.covariance;
-  out.correlation = fit.correlation;
-  out.condition_number = fit.condition_number;
-  out.rss = fit.rss;
-  out.degrees_of_freedom = static_cast<int>(n_count - p_count);
-  out.converged = fit.converged;
-  const double t = stats::t_quantile(0.5 * (1.0 + setup.confidence_level), out.degrees_of_freedom);
-  for (Eigen::Index i = 0; i < p_count; ++i) {
-    FittedCoefficient c;
-    c.name = names[static_cast<std::size_t>(i)];
-    c.estimate = fit.x[i];
-    c.std_error = fit.std_error[i];
-    c.ci_low = c.estimate - t * c.std_error;
-    c.ci_high = c.estimate + t * c.std_error;
-    c.identified = std::isfinite(c.std_error) && c.std_error <= 0.5 * std::abs(c.estimate);
-    for (Eigen::Index j = 0; j < p_count; ++j) {
-      if (j != i && std::abs(fit.correlation(i, j)) > 0.98) c.identified = false;
-    }
+  std::vector<double> base_of(names.size());
+  for (Eigen::Index i = 0; i < p_count; ++i) base_of[static_cast<std::size_t>(i)] = std::abs(fit.x[i]);
+  CalibrationResult out = result_from_fit(fit, closures, names, base_of, static_cast<int>(n_count - p_count),
+                                          setup.confidence_level);
+  for (const FittedCoefficient& c : out.coefficients) {
     if (!c.identified) {
       out.findings.push_back(c.name + " is not identified by these start-up data (estimate " + format_value(c.estimate) +
                              " +- " + format_value(c.std_error) + ")");
     }
-    out.coefficients.push_back(c);
   }
   out.findings.insert(out.findings.begin(),
                       "condition number of the weighted Jacobian (from forward sensitivities) " +

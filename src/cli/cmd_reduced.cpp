@@ -1,5 +1,7 @@
 // `auger reduced predict|transient|fit`: the reduced screw-throughput model from the command line.
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
@@ -7,7 +9,9 @@
 #include "auger/calib/reduced_calibration.hpp"
 #include "auger/core/error.hpp"
 #include "auger/core/math.hpp"
+#include "auger/core/sha256.hpp"
 #include "auger/core/text.hpp"
+#include "auger/io/atomic_file.hpp"
 #include "auger/io/chart.hpp"
 #include "auger/io/csv.hpp"
 #include "auger/pipeline/stats_report.hpp"
@@ -47,72 +51,75 @@ std::vector<double> parse_speeds(const std::string& spec) {
   return out;
 }
 
-/// --set name=value on the named scalar parameters of the model.
-void apply_sets(reduced::ReducedModelParameters& p, const std::vector<std::string>& sets) {
-  struct Entry {
-    const char* name;
-    double* value;
-  };
-  const Entry entries[] = {{"bulk_density_kg_m3", &p.bulk_density_kg_m3},
-                           {"volumetric_efficiency", &p.volumetric_efficiency},
-                           {"fill_efficiency_slope", &p.fill_efficiency_slope},
-                           {"max_fill", &p.max_fill},
-                           {"intake_time_constant_s", &p.intake_time_constant_s},
-                           {"backflow_coefficient", &p.backflow_coefficient},
-                           {"efficiency_speed_slope", &p.efficiency_speed_slope},
-                           {"reference_speed_rpm", &p.reference_speed_rpm},
-                           {"pitch_m", &p.geometry.pitch_m},
-                           {"screw_length_m", &p.geometry.screw_length_m},
-                           {"feed_length_m", &p.geometry.feed_length_m}};
-  std::vector<std::string> names;
-  for (const auto& e : entries) names.push_back(e.name);
+/// --set NAME=VALUE: a model parameter or one of the card's contact inputs (see calib::resolve_card_parameters).
+std::vector<std::pair<std::string, double>> parse_settings(const std::vector<std::string>& sets) {
+  std::vector<std::pair<std::string, double>> out;
   for (const auto& s : sets) {
     const auto eq = s.find('=');
-    if (eq == std::string::npos) throw InputError("--set " + s, "a setting is written NAME=VALUE", "e.g. --set max_fill=0.9");
-    const std::string key = s.substr(0, eq), val = s.substr(eq + 1);
-    double* target = nullptr;
-    for (const auto& e : entries)
-      if (key == e.name) target = e.value;
-    if (!target) {
-      const auto near = closest_match(key, names);
-      std::string list;
-      for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-      throw InputError("--set " + s, "unknown parameter '" + key + "' (settable: " + list + ")",
-                       near.empty() ? "name one of the settable parameters" : "did you mean '" + near + "'?");
-    }
-    try {
-      std::size_t used = 0;
-      *target = std::stod(val, &used);
-      if (used != val.size()) throw std::invalid_argument(val);
-    } catch (const std::exception&) {
-      throw InputError("--set " + s, "'" + val + "' is not a number", "e.g. --set " + key + "=0.9");
-    }
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("--set " + s, "a setting is written NAME=VALUE", "e.g. --set max_fill=0.9");
+    double v = 0;
+    if (!parse_finite_double(s.substr(eq + 1), v))
+      throw InputError("--set " + s, "'" + s.substr(eq + 1) + "' is not a finite number", "e.g. --set " + s.substr(0, eq) + "=0.9");
+    out.emplace_back(s.substr(0, eq), v);
   }
-  reduced::validate(p);
+  return out;
 }
 
 struct ReducedCliOptions {
-  std::string card, rpm = "60:140:20", chart, truth, contacts, out_card;
-  std::vector<std::string> sets, steps;
+  std::string card, rpm = "60:140:20", chart, truth, contacts, out_card, out_dir;
+  std::vector<std::string> sets, steps, closures, provenance;
+  std::string observe = "flow,fill,velocity,backflow", hold_out;
+  double flow_sd_kg_s = 0.005, fill_sd = 0.01;
   double duration_s = 30, interval_s = 0.1;
   bool speed_term = false;
   OutputOptions output;
 };
 
 reduced::ReducedModelParameters load_parameters(const ReducedCliOptions& o) {
-  auto card = calib::read_reduced_model_card(o.card);
-  apply_sets(card.parameters, o.sets);
-  return card.parameters;
+  const auto card = calib::read_reduced_model_card(o.card);
+  try {
+    return calib::resolve_card_parameters(card, parse_settings(o.sets));
+  } catch (const InputError& e) {
+    throw InputError("--set: " + e.where(), e.what_wrong(), e.fix());
+  }
+}
+
+/// Charts need gnuplot; refuse before computing when they were asked for and cannot be drawn.
+void require_charts(const ReducedCliOptions& o) {
+  if ((!o.chart.empty() || !o.out_dir.empty()) && !io::chart_renderer_available())
+    throw IoError("charts need gnuplot, which is not installed (fix: apt-get install gnuplot-nox)");
+}
+
+std::filesystem::path prepare_out_dir(const std::string& dir) {
+  const std::filesystem::path d(dir);
+  std::error_code ec;
+  std::filesystem::create_directories(d, ec);
+  if (ec) throw IoError("cannot create output directory '" + dir + "': " + ec.message() + " (fix: choose a writable path)");
+  return d;
+}
+
+/// Cell-centre positions along the screw (m, from the closed hopper end) of a model with these parameters.
+std::vector<double> cell_positions_m(const reduced::ReducedModelParameters& p, Eigen::Index cells) {
+  const double dx = p.geometry.pitch_m / p.cells_per_pitch;
+  std::vector<double> x;
+  for (Eigen::Index i = 0; i < cells; ++i) x.push_back((static_cast<double>(i) + 0.5) * dx);
+  return x;
 }
 
 void run_predict(const ReducedCliOptions& o) {
+  require_charts(o);
   const auto p = load_parameters(o);
   const auto speeds = parse_speeds(o.rpm);
   io::CsvWriter w({"rpm", "mass_flow_kg_s", "full_fill_capacity_kg_s", "conveying_fill", "axial_velocity_m_s",
                    "mean_residence_time_s", "backflow_kg_s", "froude"});
-  io::Json rows = io::Json::array();
+  io::Json rows = io::Json::array(), profiles = io::Json::array();
   io::XYChart chart{"Reduced model: steady mass flow vs speed", "screw speed (r/min)", "mass flow (kg/s)", {}, {}, false};
+  io::XYChart fill_chart{"Reduced model: steady fill along the screw", "position along the screw from the hopper end (m)",
+                         "fill (holdup / full-fill cell mass)", {}, {}, false};
   io::Series model{"reduced model", {}, {}, {}, io::SeriesStyle::LinesPoints}, cap{"full-fill capacity rho_b A p n", {}, {}, {}, io::SeriesStyle::Lines};
+  std::vector<std::vector<double>> fills;
+  std::vector<double> positions;
   for (double rpm : speeds) {
     const auto s = reduced::solve_steady_state(p, rpm);
     const double capacity = reduced::full_fill_capacity_kg_s(p, rpm);
@@ -122,19 +129,41 @@ void run_predict(const ReducedCliOptions& o) {
     rows.push_back({{"rpm", rpm}, {"mass_flow_kg_s", s.mass_flow_kg_s}, {"full_fill_capacity_kg_s", capacity},
                     {"conveying_fill", s.conveying_fill}, {"axial_velocity_m_s", s.axial_velocity_m_s},
                     {"mean_residence_time_s", s.mean_residence_time_s}, {"backflow_kg_s", s.backflow_kg_s}, {"froude", fr}});
+    positions = cell_positions_m(p, s.cell_fill.size());
+    std::vector<double> fill(s.cell_fill.data(), s.cell_fill.data() + s.cell_fill.size());
+    profiles.push_back({{"rpm", rpm}, {"position_m", positions}, {"fill", fill}});
+    fill_chart.series.push_back({fmt(rpm) + " r/min", positions, fill, {}, io::SeriesStyle::LinesPoints});
+    fills.push_back(fill);
     model.x.push_back(rpm);
     model.y.push_back(s.mass_flow_kg_s);
     cap.x.push_back(rpm);
     cap.y.push_back(capacity);
   }
-  if (!o.chart.empty()) {
-    chart.series = {model, cap};
-    io::render_png(chart, o.chart);
+  chart.series = {model, cap};
+  fill_chart.lines.push_back({p.geometry.feed_length_m, "end of the feed section", false});
+  if (!o.chart.empty()) io::render_png(chart, o.chart);
+  const io::Json json{{"card", o.card}, {"predictions", rows}, {"fill_profile", profiles}};
+  if (!o.out_dir.empty()) {
+    const auto d = prepare_out_dir(o.out_dir);
+    w.write(d / "predictions.csv");
+    std::vector<std::string> header{"cell", "position_m"};
+    for (double rpm : speeds) header.push_back("fill_at_" + fmt(rpm) + "_rpm");
+    io::CsvWriter fw(header);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      std::vector<double> row{static_cast<double>(i + 1), positions[i]};
+      for (const auto& f : fills) row.push_back(f[i]);
+      fw.row(row);
+    }
+    fw.write(d / "fill_profile.csv");
+    io::write_file_atomic(d / "predictions.json", io::to_json_text(json));
+    io::render_png(chart, d / "mass_flow_vs_speed.png");
+    io::render_png(fill_chart, d / "fill_profile.png");
   }
-  emit(o.output, w.str(), io::Json{{"card", o.card}, {"predictions", rows}});
+  emit(o.output, w.str(), json);
 }
 
 void run_transient(const ReducedCliOptions& o) {
+  require_charts(o);
   const auto p = load_parameters(o);
   reduced::SpeedSchedule schedule;
   const auto first = parse_speeds(o.rpm);
@@ -143,13 +172,11 @@ void run_transient(const ReducedCliOptions& o) {
   schedule.speeds_rpm = {first.front()};
   for (const auto& s : o.steps) {
     const auto c = s.find(':');
-    if (c == std::string::npos) throw InputError("--step " + s, "a speed step is written TIME_S:RPM", "e.g. --step 20:140");
-    try {
-      schedule.start_times_s.push_back(std::stod(s.substr(0, c)));
-      schedule.speeds_rpm.push_back(std::stod(s.substr(c + 1)));
-    } catch (const std::exception&) {
-      throw InputError("--step " + s, "time and speed must be numbers", "e.g. --step 20:140");
-    }
+    double t = 0, rpm = 0;
+    if (c == std::string::npos || !parse_finite_double(s.substr(0, c), t) || !parse_finite_double(s.substr(c + 1), rpm))
+      throw InputError("--step " + s, "a speed step is written TIME_S:RPM with two numbers", "e.g. --step 20:140");
+    schedule.start_times_s.push_back(t);
+    schedule.speeds_rpm.push_back(rpm);
   }
   schedule.validate();
   reduced::SimulationOptions opt;
@@ -165,29 +192,171 @@ void run_transient(const ReducedCliOptions& o) {
   io::Json steady = io::Json::array();
   for (double t : tr.steady_state_time_s) steady.push_back(io::json_number(t));
   j["steady_state_time_s"] = steady;
-  if (!o.chart.empty()) {
-    io::XYChart c{"Reduced model: discharge mass flow (start-up and speed steps)", "time (s)", "mass flow (kg/s)", {}, {}, false};
-    c.series.push_back({"discharge", tr.time_s, tr.outflow_kg_s, {}, io::SeriesStyle::Lines});
-    io::render_png(c, o.chart);
+  // Fill along the screw at a few times (quarters of the run and the end): the front advancing from the hopper.
+  const reduced::CompartmentModel model(p, schedule);
+  const auto positions = cell_positions_m(p, model.cell_count());
+  io::XYChart fill_chart{"Reduced model: fill along the screw during the transient",
+                         "position along the screw from the hopper end (m)", "fill (holdup / full-fill cell mass)", {}, {}, false};
+  fill_chart.lines.push_back({p.geometry.feed_length_m, "end of the feed section", false});
+  std::vector<std::string> header{"cell", "position_m"};
+  std::vector<std::vector<double>> snapshots;
+  io::Json profiles = io::Json::array();
+  if (!tr.time_s.empty()) {
+    std::vector<std::size_t> picks;
+    for (int q = 1; q <= 4; ++q) {
+      const double target = o.duration_s * q / 4.0;
+      std::size_t best = 0;
+      for (std::size_t i = 0; i < tr.time_s.size(); ++i)
+        if (std::abs(tr.time_s[i] - target) < std::abs(tr.time_s[best] - target)) best = i;
+      if (picks.empty() || picks.back() != best) picks.push_back(best);
+    }
+    for (std::size_t i : picks) {
+      const double t = tr.time_s[i];
+      const double capacity = model.cell_capacity_kg(schedule.speed_rpm_at(t));
+      std::vector<double> fill;
+      for (Eigen::Index c = 0; c < model.cell_count(); ++c) fill.push_back(tr.states[i][model.cell_index(c)] / capacity);
+      header.push_back("fill_at_" + fmt(t) + "_s");
+      profiles.push_back({{"time_s", t}, {"position_m", positions}, {"fill", fill}});
+      fill_chart.series.push_back({"t = " + fmt(t) + " s", positions, fill, {}, io::SeriesStyle::LinesPoints});
+      snapshots.push_back(fill);
+    }
+  }
+  j["fill_profile"] = profiles;
+  io::XYChart c{"Reduced model: discharge mass flow (start-up and speed steps)", "time (s)", "mass flow (kg/s)", {}, {}, false};
+  c.series.push_back({"discharge", tr.time_s, tr.outflow_kg_s, {}, io::SeriesStyle::Lines});
+  c.series.push_back({"intake from the hopper", tr.time_s, tr.intake_kg_s, {}, io::SeriesStyle::Lines});
+  if (!o.chart.empty()) io::render_png(c, o.chart);
+  if (!o.out_dir.empty()) {
+    const auto d = prepare_out_dir(o.out_dir);
+    w.write(d / "transient.csv");
+    io::CsvWriter fw(header);
+    for (std::size_t i = 0; i < positions.size(); ++i) {
+      std::vector<double> row{static_cast<double>(i + 1), positions[i]};
+      for (const auto& f : snapshots) row.push_back(f[i]);
+      fw.row(row);
+    }
+    fw.write(d / "fill_profile.csv");
+    io::write_file_atomic(d / "transient.json", io::to_json_text(j));
+    io::render_png(c, d / "start_up.png");
+    io::render_png(fill_chart, d / "fill_profile.png");
   }
   emit(o.output, w.str(), j);
 }
 
+calib::CalibratedParameter parse_calibrated_parameter(const std::string& name, const std::string& spec) {
+  using CP = calib::CalibratedParameter;
+  const CP all[] = {CP::volumetric_efficiency,       CP::max_fill,
+                    CP::backflow_coefficient,        CP::intake_time_constant_s,
+                    CP::fill_efficiency_slope,       CP::clearance_leak_mass_flow_kg_s,
+                    CP::intake_saturation_max_kg_s,  CP::roll_off_critical_froude,
+                    CP::roll_off_strength,           CP::aeration_coefficient};
+  std::vector<std::string> names;
+  for (CP c : all) {
+    if (calib::to_string(c) == name) return c;
+    names.push_back(calib::to_string(c));
+  }
+  const std::string near = closest_match(name, names);
+  throw InputError("--closure " + spec, "'" + name + "' is not a calibratable parameter",
+                   near.empty() ? "use one of the model's parameter names" : "did you mean '" + near + "'?");
+}
+
+/// Value of a column in a CSV cell that may be empty (DEM records write null as an empty cell): NaN then.
+std::vector<double> optional_numeric_column(const io::CsvTable& table, const char* name, std::size_t rows) {
+  std::vector<double> out(rows, std::nan(""));
+  if (!table.has_column(name)) return out;
+  const std::size_t c = table.column_index(name);
+  for (std::size_t r = 0; r < rows; ++r) {
+    const std::string& cell = table.rows[r][c];
+    if (cell.empty()) continue;
+    if (!parse_finite_double(cell, out[r]))
+      throw InputError(table.cell_location(r, c), "'" + cell + "' is not a number", "write a number or leave the cell empty");
+  }
+  return out;
+}
+
 void run_fit(const ReducedCliOptions& o) {
   const auto table = io::read_csv(o.truth);
-  calib::DemTable dem;
-  dem.contact_parameter_names = split_list(o.contacts);
+  const std::size_t n_rows = table.n_rows();
+  calib::CalibrationSetup setup;
+  if (!o.card.empty()) setup.base = calib::read_reduced_model_card(o.card).parameters;
+  // Closures: --closure PARAM[:speed][:C1,C2,...] (repeat); without any, the efficiency closure of --contacts and
+  // --speed-term, plus a constant back-flow coefficient when the table has back-flow.
+  std::vector<std::string> contact_names;
+  const auto contact_index = [&](const std::string& name) {
+    for (std::size_t j = 0; j < contact_names.size(); ++j)
+      if (contact_names[j] == name) return j;
+    table.column_index(name);  // InputError with a suggestion when the column is missing
+    contact_names.push_back(name);
+    return contact_names.size() - 1;
+  };
+  std::vector<std::string> observe = split_list(o.observe);
+  const auto observed = [&](const char* what) { return std::find(observe.begin(), observe.end(), what) != observe.end(); };
+  for (const auto& w : observe)
+    if (w != "flow" && w != "fill" && w != "velocity" && w != "backflow")
+      throw InputError("--observe " + o.observe, "'" + w + "' is not an observable", "choose from flow,fill,velocity,backflow");
+  if (o.closures.empty()) {
+    calib::ParameterClosure eta;
+    eta.parameter = calib::CalibratedParameter::volumetric_efficiency;
+    eta.initial_value = setup.base.volumetric_efficiency;
+    eta.speed_term = o.speed_term;
+    for (const auto& c : split_list(o.contacts)) eta.contact_terms.push_back(contact_index(c));
+    setup.closures.push_back(eta);
+    if (table.has_column("backflow_kg_s") && observed("backflow")) {
+      calib::ParameterClosure kb;
+      kb.parameter = calib::CalibratedParameter::backflow_coefficient;
+      kb.initial_value = 0.01;
+      setup.closures.push_back(kb);
+    }
+  } else {
+    for (const auto& spec : o.closures) {
+      const auto parts = split(spec, ':', false);
+      if (parts.empty() || parts.size() > 3 || parts[0].empty())
+        throw InputError("--closure " + spec, "a closure is written PARAM[:speed][:CONTACT,CONTACT...]",
+                         "e.g. --closure volumetric_efficiency:speed:friction_pp,friction_pw");
+      calib::ParameterClosure c;
+      c.parameter = parse_calibrated_parameter(parts[0], spec);
+      c.initial_value = calib::settable_parameter(setup.base, parts[0]);
+      std::size_t next = 1;
+      if (parts.size() > next && parts[next] == "speed") {
+        c.speed_term = true;
+        ++next;
+      }
+      if (parts.size() > next) {
+        for (const auto& name : split_list(parts[next])) c.contact_terms.push_back(contact_index(name));
+        ++next;
+      }
+      if (next != parts.size())
+        throw InputError("--closure " + spec, "the middle part may only be 'speed'", "e.g. --closure max_fill:fill_level");
+      setup.closures.push_back(c);
+    }
+  }
+  setup.use_mass_flow = observed("flow");
+  setup.use_fill = observed("fill");
+  setup.use_axial_velocity = observed("velocity");
+  setup.use_backflow = observed("backflow");
+  setup.uncertainty.mass_flow_kg_s = o.flow_sd_kg_s;
+  setup.uncertainty.conveying_fill = o.fill_sd;
+
+  // Rows: all but the held-out ones (1-based data-row numbers) go into the fit.
+  std::vector<bool> held_out(n_rows, false);
+  for (const auto& r : split_list(o.hold_out)) {
+    double v = 0;
+    if (!parse_finite_double(r, v) || v < 1 || v > static_cast<double>(n_rows) || v != std::floor(v))
+      throw InputError("--hold-out " + o.hold_out, "'" + r + "' is not a data-row number 1.." + std::to_string(n_rows),
+                       "list 1-based row numbers of the truth table, e.g. --hold-out 2,7");
+    held_out[static_cast<std::size_t>(v) - 1] = true;
+  }
   const auto rpm = table.numeric_column("rpm");
   const auto q = table.numeric_column("mass_flow_kg_s");
-  auto optional_column = [&](const char* name) {
-    return table.has_column(name) ? table.numeric_column(name) : std::vector<double>(rpm.size(), std::nan(""));
-  };
-  const auto fill = optional_column("fill_ratio");
-  const auto vel = optional_column("axial_velocity_m_s");
-  const auto back = optional_column("backflow_kg_s");
+  const auto fill = optional_numeric_column(table, "fill_ratio", n_rows);
+  const auto vel = optional_numeric_column(table, "axial_velocity_m_s", n_rows);
+  const auto back = optional_numeric_column(table, "backflow_kg_s", n_rows);
   std::vector<std::vector<double>> contacts;
-  for (const auto& c : dem.contact_parameter_names) contacts.push_back(table.numeric_column(c));
-  for (std::size_t i = 0; i < rpm.size(); ++i) {
+  for (const auto& c : contact_names) contacts.push_back(table.numeric_column(c));
+  calib::DemTable dem, holdout;
+  dem.contact_parameter_names = holdout.contact_parameter_names = contact_names;
+  std::vector<std::size_t> fitted_rows, held_rows;
+  for (std::size_t i = 0; i < n_rows; ++i) {
     calib::DemObservation ob;
     ob.speed_rpm = rpm[i];
     ob.mass_flow_kg_s = q[i];
@@ -195,41 +364,71 @@ void run_fit(const ReducedCliOptions& o) {
     ob.axial_velocity_m_s = vel[i];
     ob.backflow_kg_s = back[i];
     for (const auto& c : contacts) ob.contact_parameters.push_back(c[i]);
-    dem.rows.push_back(ob);
-  }
-  calib::CalibrationSetup setup;
-  if (!o.card.empty()) setup.base = calib::read_reduced_model_card(o.card).parameters;
-  calib::ParameterClosure eta;
-  eta.parameter = calib::CalibratedParameter::volumetric_efficiency;
-  eta.initial_value = setup.base.volumetric_efficiency;
-  eta.speed_term = o.speed_term;
-  for (std::size_t j = 0; j < dem.contact_parameter_names.size(); ++j) eta.contact_terms.push_back(j);
-  setup.closures.push_back(eta);
-  if (table.has_column("backflow_kg_s")) {
-    calib::ParameterClosure kb;
-    kb.parameter = calib::CalibratedParameter::backflow_coefficient;
-    kb.initial_value = 0.01;
-    setup.closures.push_back(kb);
+    (held_out[i] ? holdout : dem).rows.push_back(ob);
+    (held_out[i] ? held_rows : fitted_rows).push_back(i + 1);
   }
   const auto result = calib::calibrate_reduced_model(dem, setup);
-  calib::ReducedModelCard card;
-  card.name = std::filesystem::path(o.out_card).stem().string();
-  std::vector<double> ref = result.setup.contact_reference;
-  card.parameters = result.model_parameters(ref);
-  card.provenance.source = "auger reduced fit " + o.truth;
-  card.provenance.method = "calibrate_reduced_model: volumetric efficiency closure" + std::string(o.speed_term ? " with speed term" : "") +
-                           (dem.contact_parameter_names.empty() ? "" : " and contact terms " + o.contacts) +
-                           "; parameters stored at the table's mean contact parameters";
+  calib::ReducedModelCard card = calib::card_from_calibration(result, contact_names);
+  card.name = o.out_card.empty() ? "fitted" : std::filesystem::path(o.out_card).stem().string();
+
+  // Held-out prediction error (the 3 % check), with the card's own resolver (what users run).
+  io::Json held = io::Json::array();
+  double max_abs_error = 0;
+  std::string held_text;
+  for (std::size_t k = 0; k < holdout.rows.size(); ++k) {
+    const auto& ob = holdout.rows[k];
+    std::vector<std::pair<std::string, double>> settings;
+    for (std::size_t j = 0; j < contact_names.size(); ++j) settings.emplace_back(contact_names[j], ob.contact_parameters[j]);
+    const double predicted = reduced::predict_steady_mass_flow(calib::resolve_card_parameters(card, settings), ob.speed_rpm);
+    const double error = (predicted - ob.mass_flow_kg_s) / ob.mass_flow_kg_s;
+    max_abs_error = std::max(max_abs_error, std::abs(error));
+    held.push_back({{"row", held_rows[k]}, {"rpm", ob.speed_rpm}, {"dem_mass_flow_kg_s", ob.mass_flow_kg_s},
+                    {"predicted_mass_flow_kg_s", predicted}, {"relative_error", error}});
+    held_text += (held_text.empty() ? "" : "; ") + std::string("row ") + std::to_string(held_rows[k]) + " (" + fmt(ob.speed_rpm) +
+                 " r/min): " + fmt(100 * error) + " %";
+  }
+
+  card.provenance.source = o.truth;
+  card.provenance.method = "auger reduced fit: calibrate_reduced_model (weighted nonlinear least squares on the steady "
+                           "state), closures";
+  for (const auto& c : result.setup.closures) {
+    card.provenance.method += " " + calib::to_string(c.parameter) + (c.speed_term ? "(speed" : "(");
+    for (std::size_t j : c.contact_terms) card.provenance.method += (c.speed_term || j != c.contact_terms.front() ? "," : "") + contact_names[j];
+    card.provenance.method += ")";
+  }
   card.provenance.notes = format_calibration_report(result);
+  card.provenance.truth_table = o.truth;
+  card.provenance.truth_sha256 = sha256_hex(io::read_file(o.truth));
+  std::string fitted_text;
+  for (std::size_t r : fitted_rows) fitted_text += (fitted_text.empty() ? "rows " : ",") + std::to_string(r);
+  card.provenance.fitted_runs = fitted_text;
+  card.provenance.held_out_runs = held_text.empty() ? "" : held_text + "; max |error| " + fmt(100 * max_abs_error) + " %";
+  for (const auto& kv : o.provenance) {
+    const auto eq = kv.find('=');
+    const std::string key = eq == std::string::npos ? kv : kv.substr(0, eq);
+    std::string* field = key == "code_version" ? &card.provenance.code_version
+                         : key == "code_commit" ? &card.provenance.code_commit
+                         : key == "dem_cases"   ? &card.provenance.dem_cases
+                         : key == "date"        ? &card.provenance.date
+                         : key == "source"      ? &card.provenance.source
+                                                : nullptr;
+    if (eq == std::string::npos || field == nullptr)
+      throw InputError("--provenance " + kv, "written KEY=VALUE with KEY one of code_version, code_commit, dem_cases, date, source",
+                       "e.g. --provenance code_commit=abc123");
+    *field = kv.substr(eq + 1);
+  }
   if (!o.out_card.empty()) calib::write_reduced_model_card(card, o.out_card);
   io::Json coefs = io::Json::array();
   for (const auto& c : result.coefficients)
     coefs.push_back({{"name", c.name}, {"estimate", c.estimate}, {"std_error", c.std_error}, {"ci", {c.ci_low, c.ci_high}},
                      {"identified", c.identified}});
-  emit(o.output, calib::format_calibration_report(result),
+  std::string text = calib::format_calibration_report(result);
+  if (!held_text.empty()) text += "\nHeld-out runs: " + card.provenance.held_out_runs + "\n";
+  emit(o.output, text,
        io::Json{{"coefficients", coefs}, {"condition_number", result.condition_number}, {"rss", result.rss},
                 {"degrees_of_freedom", result.degrees_of_freedom}, {"converged", result.converged},
-                {"findings", result.findings}, {"card", o.out_card}});
+                {"findings", result.findings}, {"card", o.out_card}, {"held_out", held},
+                {"held_out_max_abs_relative_error", held.empty() ? io::Json(nullptr) : io::Json(max_abs_error)}});
 }
 
 const CommandRegistrar reg(40, [](CLI::App& app) {
@@ -239,9 +438,12 @@ const CommandRegistrar reg(40, [](CLI::App& app) {
     CLI::App* cmd = red->add_subcommand("predict", "Steady mass flow (and fill, residence time, back-flow) at each speed");
     cmd->add_option("card", o->card, "reduced-model card (e.g. models/reduced/wheat_flour_default.toml)")->required()->check(CLI::ExistingFile);
     cmd->add_option("--rpm", o->rpm, "speeds: START:STOP:STEP or a comma list")->capture_default_str();
-    cmd->add_option("--set", o->sets, "override a parameter, NAME=VALUE (repeat)");
+    cmd->add_option("--set", o->sets, "override a model parameter or set a contact input of a calibrated card, NAME=VALUE (repeat)");
     cmd->add_option("--chart", o->chart, "also draw mass flow vs speed to this PNG");
-    add_output_options(cmd, o->output);
+    cmd->add_option("--out", o->out_dir, "also write predictions.csv/.json, fill_profile.csv (fill per cell and speed) and the "
+                                         "charts mass_flow_vs_speed.png, fill_profile.png into this directory");
+    cmd->add_option("--format", o->output.format, "text (CSV) or json on standard output")
+        ->check(CLI::IsMember({"text", "json"}))->capture_default_str();
     cmd->callback([o] { run_predict(*o); });
   }
   {
@@ -253,9 +455,12 @@ const CommandRegistrar reg(40, [](CLI::App& app) {
     cmd->add_option("--step", o->steps, "speed step TIME_S:RPM (repeat)");
     cmd->add_option("--duration", o->duration_s, "simulated time, s")->check(CLI::Range(1e-3, 1e6))->capture_default_str();
     cmd->add_option("--interval", o->interval_s, "output interval, s")->check(CLI::Range(1e-4, 1e4))->capture_default_str();
-    cmd->add_option("--set", o->sets, "override a parameter, NAME=VALUE (repeat)");
+    cmd->add_option("--set", o->sets, "override a model parameter or set a contact input of a calibrated card, NAME=VALUE (repeat)");
     cmd->add_option("--chart", o->chart, "also draw the outflow and intake to this PNG");
-    add_output_options(cmd, o->output);
+    cmd->add_option("--out", o->out_dir, "also write transient.csv/.json, fill_profile.csv (fill per cell at quarter times) "
+                                         "and the charts start_up.png, fill_profile.png into this directory");
+    cmd->add_option("--format", o->output.format, "text (CSV) or json on standard output")
+        ->check(CLI::IsMember({"text", "json"}))->capture_default_str();
     cmd->callback([o] { run_transient(*o); });
   }
   {
@@ -267,6 +472,15 @@ const CommandRegistrar reg(40, [](CLI::App& app) {
     cmd->add_option("--base", o->card, "card with the fixed parameters (geometry, density, options); default: built-in defaults");
     cmd->add_option("--contacts", o->contacts, "contact-parameter columns the efficiency depends on, comma-separated");
     cmd->add_flag("--speed-term", o->speed_term, "let the efficiency depend linearly on speed");
+    cmd->add_option("--closure", o->closures,
+                    "PARAM[:speed][:CONTACT,...]: fit PARAM as base + speed term + contact terms (repeat; replaces "
+                    "--contacts/--speed-term), e.g. volumetric_efficiency:speed:friction_pp,friction_pw");
+    cmd->add_option("--observe", o->observe, "observables fitted, from flow,fill,velocity,backflow")->capture_default_str();
+    cmd->add_option("--flow-sd", o->flow_sd_kg_s, "standard deviation of a run's mass flow (weight), kg/s")
+        ->check(CLI::PositiveNumber)->capture_default_str();
+    cmd->add_option("--fill-sd", o->fill_sd, "standard deviation of a run's fill (weight)")->check(CLI::PositiveNumber)->capture_default_str();
+    cmd->add_option("--hold-out", o->hold_out, "1-based data rows kept out of the fit; their prediction error is reported");
+    cmd->add_option("--provenance", o->provenance, "KEY=VALUE recorded in the card (code_version, code_commit, dem_cases, date, source)");
     cmd->add_option("--format", o->output.format, "report format")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
     cmd->callback([o] { run_fit(*o); });
   }

@@ -8,83 +8,19 @@
 #include <string>
 
 #include "auger/core/error.hpp"
+#include "auger/core/quantiles.hpp"
 
 namespace auger::dem {
 
-double normal_quantile(double p) {
-  if (!(p > 0.0 && p < 1.0)) {
-    throw InputError("normal_quantile", "probability " + format_value(p) + " outside (0, 1)",
-                     "pass 0 < p < 1");
-  }
-  // Acklam (2003) rational approximation, then one Halley step on erfc (Acklam's refinement).
-  static constexpr double a[] = {-3.969683028665376e+01, 2.209460984245205e+02, -2.759285104469687e+02,
-                                 1.383577518672690e+02, -3.066479806614716e+01, 2.506628277459239e+00};
-  static constexpr double b[] = {-5.447609879822406e+01, 1.615858368580409e+02, -1.556989798598866e+02,
-                                 6.680131188771972e+01, -1.328068155288572e+01};
-  static constexpr double c[] = {-7.784894002430293e-03, -3.223964580411365e-01, -2.400758277161838e+00,
-                                 -2.549732539343734e+00, 4.374664141464968e+00, 2.938163982698783e+00};
-  static constexpr double d[] = {7.784695709041462e-03, 3.224671290700398e-01, 2.445134137142996e+00,
-                                 3.754408661907416e+00};
-  constexpr double p_low = 0.02425;
-  double x = 0.0;
-  if (p < p_low) {
-    const double q = std::sqrt(-2.0 * std::log(p));
-    x = (((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
-  } else if (p <= 1.0 - p_low) {
-    const double q = p - 0.5, r = q * q;
-    x = (((((a[0] * r + a[1]) * r + a[2]) * r + a[3]) * r + a[4]) * r + a[5]) * q /
-        (((((b[0] * r + b[1]) * r + b[2]) * r + b[3]) * r + b[4]) * r + 1.0);
-  } else {
-    const double q = std::sqrt(-2.0 * std::log1p(-p));
-    x = -(((((c[0] * q + c[1]) * q + c[2]) * q + c[3]) * q + c[4]) * q + c[5]) /
-        ((((d[0] * q + d[1]) * q + d[2]) * q + d[3]) * q + 1.0);
-  }
-  const double e = 0.5 * std::erfc(-x / std::numbers::sqrt2) - p;
-  const double u = e * std::sqrt(2.0 * std::numbers::pi) * std::exp(0.5 * x * x);
-  return x - u / (1.0 + 0.5 * x * u);
-}
-
-namespace {
-
-// Exact CDF of Student's t with 3 degrees of freedom (closed form).
-double t3_cdf(double t) {
-  const double s = std::sqrt(3.0);
-  const double x = t / s;
-  return 0.5 + (std::atan(x) + x / (1.0 + x * x)) / std::numbers::pi;
-}
-
-}  // namespace
+// Both quantiles come from auger/core/quantiles.hpp (Newton on the exact CDFs, ~1e-14; GSL may not be used here).
+double normal_quantile(double p) { return auger::normal_quantile(p); }
 
 double student_t_quantile(double p, double nu) {
-  if (!(p > 0.0 && p < 1.0) || !(nu >= 1.0)) {
+  if (!(nu >= 1.0)) {
     throw InputError("student_t_quantile", "p = " + format_value(p) + ", degrees of freedom " + format_value(nu),
                      "pass 0 < p < 1 and at least 1 degree of freedom");
   }
-  if (nu == 1.0) return std::tan(std::numbers::pi * (p - 0.5));
-  if (nu == 2.0) {
-    const double a = 4.0 * p * (1.0 - p);
-    return 2.0 * (p - 0.5) * std::sqrt(2.0 / a);
-  }
-  if (nu < 4.0) {
-    // Newton on the exact ν = 3 CDF (density 6√3 / (π (3 + t²)²)); ν in (2, 4) other than 3 is rounded to 3.
-    double t = normal_quantile(p);
-    for (int it = 0; it < 50; ++it) {
-      const double density = 6.0 * std::sqrt(3.0) / (std::numbers::pi * (3.0 + t * t) * (3.0 + t * t));
-      const double step = (t3_cdf(t) - p) / density;
-      t -= step;
-      if (std::abs(step) < 1e-14 * (1.0 + std::abs(t))) break;
-    }
-    return t;
-  }
-  // Abramowitz & Stegun 26.7.5 (Cornish–Fisher expansion in 1/ν).
-  const double x = normal_quantile(p);
-  const double x2 = x * x;
-  const double g1 = (x2 + 1.0) * x / 4.0;
-  const double g2 = ((5.0 * x2 + 16.0) * x2 + 3.0) * x / 96.0;
-  const double g3 = (((3.0 * x2 + 19.0) * x2 + 17.0) * x2 - 15.0) * x / 384.0;
-  const double g4 = ((((79.0 * x2 + 776.0) * x2 + 1482.0) * x2 - 1920.0) * x2 - 945.0) * x / 92160.0;
-  return x + g1 / nu + g2 / (nu * nu) + g3 / (nu * nu * nu) + g4 / (nu * nu * nu * nu);
+  return auger::student_t_quantile(p, nu);
 }
 
 std::size_t mser_truncation(const std::vector<double>& samples, std::size_t batch) {

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "auger/calib/model_card.hpp"
 #include "auger/pipeline/campaign.hpp"
 #include "auger/pipeline/dem_case.hpp"
 #include "auger/pipeline/study.hpp"
@@ -15,6 +16,7 @@ std::vector<CardSchema> card_schemas() {
       {"DEM case card", "models/cases/*.toml", &dem_case_card_spec()},
       {"Material card", "models/materials/*.toml", &material_card_spec()},
       {"Geometry card", "models/geometries/*.toml", &geometry_card_spec()},
+      {"Reduced-model card", "models/reduced/*.toml", &calib::reduced_model_card_spec()},
   };
 }
 

@@ -239,4 +239,28 @@ TEST(ReducedCalibration, RejectsUnusableTables) {
   EXPECT_THROW(calibrate_reduced_model(constant, setup), auger::InputError);
 }
 
+// The card written from a calibration (reference-point parameters + speed slope + [[contact_term]]s) gives the same
+// steady flow as the fitted closures themselves, at speeds and contact points away from the reference, also after
+// a text round trip. The closures are affine, so the agreement is to round-off (1e-12 relative).
+TEST(ReducedCalibration, CardFromCalibrationReproducesTheClosures) {
+  CalibrationResult r;
+  r.setup = planted_setup();
+  const double planted[7] = {0.90, -0.06, 0.03, -0.02, 0.95, -0.03, 0.06};
+  for (double v : planted) r.coefficients.push_back({"c", v, 0.0, v, v, true});
+  const ReducedModelCard card =
+      parse_reduced_model_card(format_reduced_model_card(card_from_calibration(r, kContacts)), "memory");
+  ASSERT_EQ(card.contacts.size(), 3u);
+  ASSERT_EQ(card.contact_terms.size(), 3u);  // eta0: friction_pw, surface energy; phi_max: friction_pp
+  EXPECT_EQ(card.parameters.efficiency_speed_slope, -0.06);
+  for (double rpm : {60.0, 95.0, 140.0})
+    for (const auto& point : box_behnken_points()) {
+      std::vector<std::pair<std::string, double>> settings;
+      for (std::size_t j = 0; j < kContacts.size(); ++j) settings.emplace_back(kContacts[j], point[j]);
+      const double from_card = auger::reduced::predict_steady_mass_flow(resolve_card_parameters(card, settings), rpm);
+      const double from_fit = auger::reduced::predict_steady_mass_flow(r.parameters_at(rpm, point), rpm);
+      EXPECT_NEAR(from_card, from_fit, 1e-12 * from_fit) << rpm;
+    }
+  EXPECT_THROW(card_from_calibration(r, {"only_one"}), auger::InputError);
+}
+
 }  // namespace

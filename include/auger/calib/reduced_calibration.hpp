@@ -9,6 +9,7 @@
 
 #include <Eigen/Dense>
 
+#include "auger/calib/model_card.hpp"
 #include "auger/reduced/compartment_model.hpp"
 #include "auger/reduced/ode_integrator.hpp"
 
@@ -96,6 +97,12 @@ struct CalibrationResult {
   /// Throws ModelError when another parameter has a speed term (the model has no place for it).
   reduced::ReducedModelParameters model_parameters(const std::vector<double>& contacts) const;
 };
+
+/// A model card from a steady calibration: [parameters] = model_parameters(contact reference), one [[contact]] per
+/// contact parameter (reference and scale the fit used) and one [[contact_term]] per fitted contact coefficient, so
+/// that resolve_card_parameters(card, {{name, value}, ...}) == parameters_at(speed, contacts) at every speed.
+/// `contact_names` are the DemTable's. Provenance is left for the caller.
+ReducedModelCard card_from_calibration(const CalibrationResult& result, const std::vector<std::string>& contact_names);
 
 /// Fits the closures. Throws InputError on an unusable table/setup, NumericalError when the fit fails.
 CalibrationResult calibrate_reduced_model(const DemTable& table, const CalibrationSetup& setup);

@@ -1,0 +1,70 @@
+// Google Benchmark of the reduced screw-throughput model against the issue's budgets (issue #5): a steady-state
+// prediction <= 1 ms; a 60-140 r/min sweep (5 speeds) and a 15-run Box-Behnken on the surrogate together <= 1 s;
+// and the cost of a start-up transient (CVODE BDF, banded analytic Jacobian) for reference.
+// Run: build/<dir>/validation/reduced_model/bench_reduced [--benchmark_repetitions=5]
+#include <benchmark/benchmark.h>
+
+#include <filesystem>
+
+#include "auger/calib/model_card.hpp"
+#include "auger/reduced/simulation.hpp"
+#include "auger/reduced/steady_state.hpp"
+#include "auger/stats/design.hpp"
+
+namespace {
+
+using auger::reduced::ReducedModelParameters;
+
+// The shipped default card (the parameters a user predicts with), cells_per_pitch overridden by the benchmark arg.
+ReducedModelParameters card_parameters(int cells_per_pitch) {
+  const std::filesystem::path card = std::filesystem::path(AUGER_SOURCE_DIR) / "models/reduced/wheat_flour_default.toml";
+  ReducedModelParameters p = auger::calib::read_reduced_model_card(card).parameters;
+  p.cells_per_pitch = cells_per_pitch;
+  return p;
+}
+
+// One steady-state prediction at 100 r/min (budget: 1 ms).
+void BM_SteadyPrediction(benchmark::State& state) {
+  const ReducedModelParameters p = card_parameters(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(auger::reduced::predict_steady_mass_flow(p, 100.0));
+}
+BENCHMARK(BM_SteadyPrediction)->Arg(1)->Arg(4)->Unit(benchmark::kMicrosecond);
+
+// The speed sweep 60:140:20 (5 speeds) plus a 15-run Box-Behnken (3 factors: speed 60-140 r/min, volumetric
+// efficiency 0.8-1.0, max fill 0.8-1.0, 3 centre points) evaluated on the surrogate; budget: 1 s together.
+void BM_SweepAndBoxBehnken(benchmark::State& state) {
+  const ReducedModelParameters base = card_parameters(static_cast<int>(state.range(0)));
+  for (auto _ : state) {
+    double total = 0.0;
+    for (double rpm = 60.0; rpm <= 140.0 + 1e-9; rpm += 20.0) total += auger::reduced::predict_steady_mass_flow(base, rpm);
+    const auto design = auger::stats::box_behnken(
+        {{"speed_rpm", 60.0, 140.0, "r/min"}, {"volumetric_efficiency", 0.8, 1.0, ""}, {"max_fill", 0.8, 1.0, ""}}, 3);
+    const Eigen::MatrixXd x = design.actual();
+    for (Eigen::Index r = 0; r < x.rows(); ++r) {
+      ReducedModelParameters p = base;
+      p.volumetric_efficiency = x(r, 1);
+      p.max_fill = x(r, 2);
+      total += auger::reduced::predict_steady_mass_flow(p, x(r, 0));
+    }
+    benchmark::DoNotOptimize(total);
+  }
+  state.counters["evaluations"] = 5 + 15;
+}
+BENCHMARK(BM_SweepAndBoxBehnken)->Arg(1)->Arg(4)->Unit(benchmark::kMicrosecond);
+
+// Start-up of the empty screw at 100 r/min to 20 s with 0.1 s output (what `auger reduced transient` runs).
+void BM_StartUpTransient(benchmark::State& state) {
+  const ReducedModelParameters p = card_parameters(static_cast<int>(state.range(0)));
+  auger::reduced::SimulationOptions options;
+  options.end_time_s = 20.0;
+  options.output_interval_s = 0.1;
+  for (auto _ : state) {
+    const auto trajectory = auger::reduced::simulate(p, auger::reduced::SpeedSchedule::constant(100.0), options);
+    benchmark::DoNotOptimize(trajectory.outflow_kg_s.back());
+  }
+}
+BENCHMARK(BM_StartUpTransient)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();
