@@ -50,6 +50,20 @@
 #include "auger/io/atomic_file.hpp"
 #include "auger/io/vtk_writer.hpp"
 
+// Mesa's DRI driver (loaded and unloaded by libGL while a render window lives) keeps allocations that
+// LeakSanitizer reports from an "<unknown module>" at exit, which no suppression file can name; under the
+// sanitizer presets the allocations made while a picture is rendered are therefore left out of leak checking.
+#if defined(__SANITIZE_ADDRESS__)
+#define AUGER_WITH_LSAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define AUGER_WITH_LSAN 1
+#endif
+#endif
+#ifdef AUGER_WITH_LSAN
+#include <sanitizer/lsan_interface.h>
+#endif
+
 namespace auger::io {
 
 namespace fs = std::filesystem;
@@ -426,6 +440,14 @@ void render_png(const SnapshotScene& scene, const fs::path& png_path) {
   // One picture at a time: VTK's X11 render windows are not meant to be used from several threads at once.
   static std::mutex render_mutex;
   std::lock_guard<std::mutex> lock(render_mutex);
+#ifdef AUGER_WITH_LSAN
+  struct LeakCheckPause {
+    LeakCheckPause() { __lsan_disable(); }
+    ~LeakCheckPause() { __lsan_enable(); }
+    LeakCheckPause(const LeakCheckPause&) = delete;
+    LeakCheckPause& operator=(const LeakCheckPause&) = delete;
+  } leak_check_pause;
+#endif
 
   vtkNew<vtkRenderer> renderer;
   renderer->SetBackground(scene.background[0], scene.background[1], scene.background[2]);
