@@ -1,14 +1,23 @@
 // DEM case cards: schemas, loading, running with VTK frames and the run record, density search output.
 #include "auger/pipeline/dem_case.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <exception>
 #include <limits>
+#include <mutex>
 #include <system_error>
+#include <thread>
 #include <unistd.h>
 
 #include "auger/core/error.hpp"
+#include "auger/core/math.hpp"
+#include "auger/core/text.hpp"
 #include "auger/io/atomic_file.hpp"
+#include "auger/io/chart.hpp"
 #include "auger/io/csv.hpp"
 #include "auger/io/vtk_writer.hpp"
 
@@ -171,7 +180,133 @@ std::filesystem::path resolve(const std::filesystem::path& card, const std::stri
 
 std::string cell(double v) { return std::isfinite(v) ? io::format_double(v) : std::string{}; }
 
+// --- overrides (--set KEY=VALUE) ---------------------------------------------------------------------------------
+
+enum class CardKind { case_card, material, geometry };
+
+struct ResolvedOverride {
+  CardKind card = CardKind::case_card;
+  std::vector<std::string> tables;  // path of tables below the root
+  io::KeySpec spec;
+  std::string key;                  // as given
+  std::string value;
+};
+
+const io::KeySpec* find_key_path(const io::TableSpec& root, const std::vector<std::string>& parts) {
+  const io::TableSpec* t = &root;
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
+    t = t->find_table(parts[i]);
+    if (t == nullptr || t->repeated) return nullptr;
+  }
+  return t->find_key(parts.back());
+}
+
+void collect_keys(const io::TableSpec& spec, const std::string& prefix, std::vector<std::string>& out) {
+  for (const auto& k : spec.keys) out.push_back(prefix + k.name);
+  for (const auto& t : spec.tables) {
+    if (!t.repeated) collect_keys(t, prefix + t.name + ".", out);
+  }
+}
+
+ResolvedOverride resolve_override(const std::string& key, const std::string& value) {
+  std::vector<std::string> parts = split(key, '.', false);
+  for (const auto& part : parts) {
+    if (part.empty()) throw InputError("--set " + key, "empty part in the key '" + key + "'", "write TABLE.KEY=VALUE");
+  }
+  struct Candidate {
+    CardKind kind;
+    const char* prefix;
+    const io::TableSpec* spec;
+  };
+  const Candidate candidates[] = {{CardKind::case_card, "case", &dem_case_card_spec()},
+                                  {CardKind::material, "material", &material_card_spec()},
+                                  {CardKind::geometry, "geometry", &geometry_card_spec()}};
+  const Candidate* only = nullptr;
+  for (const auto& cand : candidates) {
+    if (parts.size() > 1 && parts.front() == cand.prefix) only = &cand;
+  }
+  if (only != nullptr) parts.erase(parts.begin());
+  for (const auto& cand : candidates) {
+    if (only != nullptr && &cand != only) continue;
+    if (const io::KeySpec* k = find_key_path(*cand.spec, parts)) {
+      ResolvedOverride r;
+      r.card = cand.kind;
+      r.tables.assign(parts.begin(), parts.end() - 1);
+      r.spec = *k;
+      r.key = key;
+      r.value = value;
+      return r;
+    }
+  }
+  std::vector<std::string> known;
+  for (const auto& cand : candidates) {
+    if (only == nullptr || &cand == only) collect_keys(*cand.spec, only ? std::string(cand.prefix) + "." : "", known);
+  }
+  const std::string near = closest_match(key, known);
+  throw InputError("--set " + key, "unknown card key '" + key + "' (not in the case, material or geometry card)",
+                   near.empty() ? "see docs/config-reference.md for the keys" : "did you mean '" + near + "'?");
+}
+
+// Validates the value with the key's own schema entry: a one-key card parsed by the card reader.
+io::Value validated_value(const ResolvedOverride& r) {
+  std::string text = r.value;
+  if (r.spec.type == io::ValueType::String && (text.empty() || text.front() != '"')) {
+    std::string quoted = "\"";
+    for (char ch : text) {
+      if (ch == '"' || ch == '\\') quoted += '\\';
+      quoted += ch;
+    }
+    text = quoted + "\"";
+  }
+  io::TableSpec leaf(r.tables.empty() ? std::string{} : r.tables.back());
+  leaf.keys.push_back(r.spec);
+  for (std::size_t i = r.tables.size(); i-- > 0;) {
+    io::TableSpec parent(i == 0 ? std::string{} : r.tables[i - 1]);
+    parent.tables.push_back(leaf);
+    leaf = parent;
+  }
+  std::string toml;
+  if (!r.tables.empty()) {
+    std::string dotted_tables;
+    for (const auto& t : r.tables) dotted_tables += (dotted_tables.empty() ? "" : ".") + t;
+    toml = "[" + dotted_tables + "]\n";
+  }
+  toml += r.spec.name + " = " + text + "\n";
+  const io::CardTable parsed = io::parse_card(toml, "--set " + r.key, leaf);
+  const io::CardTable* t = &parsed;
+  for (const auto& name : r.tables) t = &t->table(name);
+  return t->values.at(r.spec.name);
+}
+
+void apply_to(io::CardTable& card, const ResolvedOverride& r, const io::Value& v) {
+  io::CardTable* t = &card;
+  for (const auto& name : r.tables) t = &t->tables[name];
+  t->values[r.spec.name] = v;
+  t->given[r.spec.name] = true;
+}
+
 }  // namespace
+
+std::pair<std::string, std::string> parse_override(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos) {
+    throw InputError("--set", "'" + text + "' has no '='", "write KEY=VALUE, e.g. particle_particle.friction=0.3");
+  }
+  const std::vector<std::string> key = split(text.substr(0, eq), ' ');
+  const std::vector<std::string> value = split(text.substr(eq + 1), ' ');
+  if (key.size() != 1 || value.empty()) {
+    throw InputError("--set", "'" + text + "' needs one key and a value", "write KEY=VALUE without spaces in the key");
+  }
+  std::string v = text.substr(eq + 1);
+  const auto first = v.find_first_not_of(" \t"), last = v.find_last_not_of(" \t");
+  return {key.front(), v.substr(first, last - first + 1)};
+}
+
+std::string overrides_text(const CardOverrides& overrides) {
+  std::string out;
+  for (const auto& [k, v] : overrides) out += (out.empty() ? "" : ";") + k + "=" + v;
+  return out;
+}
 
 const io::TableSpec& geometry_card_spec() {
   static const io::TableSpec spec = make_geometry_spec();
@@ -186,17 +321,32 @@ const io::TableSpec& dem_case_card_spec() {
   return spec;
 }
 
-DemCase load_dem_case(const std::filesystem::path& case_card) {
-  const io::CardTable k = io::load_card(case_card, dem_case_card_spec());
+DemCase load_dem_case(const std::filesystem::path& case_card, const CardOverrides& overrides) {
+  std::vector<ResolvedOverride> resolved;
+  std::vector<io::Value> values;
+  for (const auto& [key, value] : overrides) {
+    resolved.push_back(resolve_override(key, value));
+    values.push_back(validated_value(resolved.back()));
+  }
+  auto apply_all = [&](io::CardTable& card, CardKind kind) {
+    for (std::size_t i = 0; i < resolved.size(); ++i) {
+      if (resolved[i].card == kind) apply_to(card, resolved[i], values[i]);
+    }
+  };
+  io::CardTable k = io::load_card(case_card, dem_case_card_spec());
+  apply_all(k, CardKind::case_card);
   DemCase out;
   out.name = k.string("name");
   out.source = case_card.string();
+  out.overrides = overrides;
   const auto geometry_path = resolve(case_card, k.string("geometry"), "geometry");
   const auto material_path = resolve(case_card, k.string("material"), "material");
   out.geometry_source = geometry_path.string();
   out.material_source = material_path.string();
-  const io::CardTable g = io::load_card(geometry_path, geometry_card_spec());
-  const io::CardTable m = io::load_card(material_path, material_card_spec());
+  io::CardTable g = io::load_card(geometry_path, geometry_card_spec());
+  io::CardTable m = io::load_card(material_path, material_card_spec());
+  apply_all(g, CardKind::geometry);
+  apply_all(m, CardKind::material);
 
   dem::ConveyorCase& c = out.conveyor;
   c.name = out.name;
@@ -312,6 +462,12 @@ DemCase load_dem_case(const std::filesystem::path& case_card) {
   return out;
 }
 
+void apply_overrides(DemCase& c, const CardOverrides& overrides) {
+  CardOverrides all = c.overrides;
+  all.insert(all.end(), overrides.begin(), overrides.end());
+  c = load_dem_case(c.source, all);
+}
+
 io::Json run_record_json(const dem::RunRecord& record, const dem::ConveyorResult& r) {
   io::Json j;
   for (const auto& [k, v] : record.labels) j[k] = v;
@@ -359,7 +515,19 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
     cc.speed_rpm = *options.rpm;
   }
   if (options.vtk_every < 0) throw InputError("--vtk-every", std::to_string(options.vtk_every), "give >= 0");
+  if (options.checkpoint_every < 0) {
+    throw InputError("--checkpoint-every", std::to_string(options.checkpoint_every), "give >= 0");
+  }
   const bool files = !options.out_dir.empty();
+  if (options.checkpoint_every > 0 && !files) {
+    throw InputError("--checkpoint-every", "checkpoints need an output directory", "add --out DIR");
+  }
+  dem::ConveyorRunControl control;
+  control.threads = options.threads;
+  control.checkpoint_every = static_cast<std::size_t>(options.checkpoint_every);
+  if (files) control.checkpoint_dir = (options.out_dir / "checkpoint").string();
+  control.resume_dir = options.resume_dir.string();
+  control.stop_after_checkpoints = options.stop_after_checkpoints;
   std::filesystem::path staging;
   if (files) {
     std::filesystem::create_directories(options.out_dir);
@@ -392,8 +560,9 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
         options.progress(line);
       }
       if (!files || options.vtk_every <= 0 || f.index % static_cast<std::size_t>(options.vtk_every) != 0) return;
-      char stem[32];
-      std::snprintf(stem, sizeof stem, "%05zu", frame_count++);
+      char stem[32];  // numbered by output step, so a resumed run continues the series
+      std::snprintf(stem, sizeof stem, "%05zu", f.index / static_cast<std::size_t>(options.vtk_every));
+      ++frame_count;
       const auto& p = *f.particles;
       std::vector<double> xyz, radius, velocity, id;
       for (std::size_t i = 0; i < p.size(); ++i) {
@@ -415,17 +584,24 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
       pvd.push_back({f.time_s, screw_file, 1});
       pvd.push_back({f.time_s, "vtk/static.vtp", 2});
     };
-    out.result = dem::run_conveyor(cc, obs);
+    out.result = dem::run_conveyor(cc, obs, control);
+    if (out.result.interrupted) {  // stopped at a checkpoint on purpose: nothing but the checkpoint stays
+      if (files) std::filesystem::remove_all(staging);
+      return out;
+    }
     out.record = dem::make_run_record(cc, out.result);
+    out.record.labels.push_back({"overrides", overrides_text(c.overrides)});
     if (files) {
       io::write_json(staging / "run.json", run_record_json(out.record, out.result));
       io::write_file_atomic(staging / "run.csv", run_record_csv(out.record));
       io::CsvWriter samples({"time_s", "mass_flow_kg_s", "forward_kg_s", "backward_kg_s", "backflow_kg_s",
-                             "axial_velocity_m_s", "holdup_kg", "fill_ratio", "load_torque_Nm", "drive_power_W"});
+                             "axial_velocity_m_s", "holdup_kg", "fill_ratio", "load_torque_Nm", "drive_power_W",
+                             "kinetic_energy_J", "contacts", "particles"});
       for (const auto& s : out.result.samples) {
         samples.row(std::vector<double>{s.time_s, s.mass_flow_kg_s, s.forward_kg_s, s.backward_kg_s, s.backflow_kg_s,
                                         s.axial_velocity_m_s, s.holdup_kg, s.fill_ratio, s.load_torque_nm,
-                                        s.drive_power_w});
+                                        s.drive_power_w, s.kinetic_energy_j, static_cast<double>(s.contact_count),
+                                        static_cast<double>(s.particle_count)});
       }
       samples.write(staging / "samples.csv");
       if (!pvd.empty()) io::write_pvd(staging / "conveyor.pvd", pvd);
@@ -452,6 +628,150 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
     throw;
   }
   return out;
+}
+
+DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, const DemSweepOptions& options) {
+  if (rpms.empty()) throw InputError("dem sweep", "no speed given", "give at least one speed");
+  if (options.jobs < 1) throw InputError("--jobs", std::to_string(options.jobs), "give at least 1");
+  // Each speed goes through the case card's own check (positive, inside the geometry's operating range).
+  std::vector<DemCase> cases;
+  for (double rpm : rpms) {
+    DemCase ci = c;
+    apply_overrides(ci, {{"operation.speed_rpm", io::format_double(rpm)}});
+    cases.push_back(std::move(ci));
+  }
+  DemSweepResult out;
+  out.jobs = std::min<int>(options.jobs, static_cast<int>(rpms.size()));
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads_per_run = std::max(1, cores / out.jobs);
+  if (!options.out_dir.empty()) {
+    std::filesystem::create_directories(options.out_dir);
+    io::ensure_writable_directory(options.out_dir);
+  }
+  std::vector<DemRunOutcome> outcomes(rpms.size());
+  std::vector<double> wall(rpms.size(), 0.0);
+  std::vector<std::exception_ptr> errors(rpms.size());
+  std::atomic<std::size_t> next{0};
+  std::mutex progress_mutex;
+  auto say = [&](const std::string& line) {
+    if (!options.progress) return;
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    options.progress(line);
+  };
+  const auto sweep_start = std::chrono::steady_clock::now();
+  auto worker = [&]() {
+    for (std::size_t k = next++; k < rpms.size(); k = next++) {
+      const std::string label = io::format_double(rpms[k]) + " r/min";
+      DemRunOptions ro;
+      ro.threads = threads_per_run;
+      if (!options.out_dir.empty()) ro.out_dir = options.out_dir / ("rpm_" + io::format_double(rpms[k]));
+      ro.progress = [&, label](const std::string& line) { say(label + ": " + line); };
+      say(label + ": started");
+      const auto start = std::chrono::steady_clock::now();
+      try {
+        outcomes[k] = run_dem_case(cases[k], ro);
+      } catch (...) {
+        errors[k] = std::current_exception();
+        next = rpms.size();  // stop handing out further speeds
+        say(label + ": failed");
+        continue;
+      }
+      wall[k] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      char line[160];
+      std::snprintf(line, sizeof line, "done in %.3g s: mass flow %.4g +- %.3g kg/s", wall[k],
+                    outcomes[k].result.mass_flow_kg_s, outcomes[k].result.mass_flow_ci_kg_s);
+      say(label + ": " + line);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int j = 0; j < out.jobs; ++j) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  for (const auto& e : errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count();
+  for (std::size_t k = 0; k < rpms.size(); ++k) {
+    const auto& r = outcomes[k].result;
+    DemSweepRow row;
+    row.rpm = rpms[k];
+    row.mass_flow_kg_s = r.mass_flow_kg_s;
+    row.mass_flow_ci_kg_s = r.mass_flow_ci_kg_s;
+    row.fill_ratio = r.fill_ratio.mean;
+    row.axial_velocity_m_s = r.axial_velocity_m_s.mean;
+    row.torque_nm = r.torque_nm.mean;
+    row.power_w = r.power_w.mean;
+    row.plug_flow_bound_kg_s = r.plug_flow_bound_kg_s;
+    row.volumetric_efficiency = r.plug_flow_bound_kg_s > 0.0 ? r.mass_flow_kg_s / r.plug_flow_bound_kg_s : 0.0;
+    row.steady_start_s = r.steady_start_s;
+    row.wall_time_s = wall[k];
+    out.rows.push_back(row);
+    out.records.push_back(outcomes[k].record);
+    for (const auto& f : outcomes[k].files) out.files.push_back(f);
+  }
+  if (!options.out_dir.empty()) {
+    io::CsvWriter table({"rpm", "mass_flow_kg_s", "mass_flow_ci_kg_s", "fill_ratio", "axial_velocity_m_s",
+                         "torque_Nm", "power_W", "plug_flow_bound_kg_s", "volumetric_efficiency", "steady_start_s",
+                         "wall_time_s"});
+    for (const auto& row : out.rows) {
+      table.row(std::vector<double>{row.rpm, row.mass_flow_kg_s, row.mass_flow_ci_kg_s, row.fill_ratio,
+                                    row.axial_velocity_m_s, row.torque_nm, row.power_w, row.plug_flow_bound_kg_s,
+                                    row.volumetric_efficiency, row.steady_start_s, row.wall_time_s});
+    }
+    table.write(options.out_dir / "sweep.csv");
+    out.files.push_back(options.out_dir / "sweep.csv");
+    io::write_json(options.out_dir / "sweep.json", sweep_json(c, out));
+    out.files.push_back(options.out_dir / "sweep.json");
+    if (io::chart_renderer_available()) {
+      io::XYChart chart;
+      chart.title = "DEM mass flow against screw speed: " + c.name;
+      chart.x_label = "screw speed [r/min]";
+      chart.y_label = "mass flow [kg/s]";
+      io::Series flow{"DEM steady mass flow (95 % CI, batch means)", {}, {}, {}, io::SeriesStyle::ErrorBars};
+      io::Series bound{"plug-flow bound rho_b A p n", {}, {}, {}, io::SeriesStyle::Lines};
+      for (const auto& row : out.rows) {
+        flow.x.push_back(row.rpm);
+        flow.y.push_back(row.mass_flow_kg_s);
+        flow.y_error.push_back(row.mass_flow_ci_kg_s);
+      }
+      std::vector<std::size_t> order(out.rows.size());
+      for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return out.rows[a].rpm < out.rows[b].rpm; });
+      for (std::size_t k : order) {
+        bound.x.push_back(out.rows[k].rpm);
+        bound.y.push_back(out.rows[k].plug_flow_bound_kg_s);
+      }
+      chart.series = {flow, bound};
+      io::render_png(chart, options.out_dir / "mass_flow_vs_speed.png");
+      out.files.push_back(options.out_dir / "mass_flow_vs_speed.png");
+    } else if (options.progress) {
+      say("gnuplot not found: no mass_flow_vs_speed.png (install gnuplot-nox)");
+    }
+  }
+  return out;
+}
+
+io::Json sweep_json(const DemCase& c, const DemSweepResult& sweep) {
+  io::Json rows = io::Json::array();
+  for (std::size_t k = 0; k < sweep.rows.size(); ++k) {
+    const auto& row = sweep.rows[k];
+    rows.push_back({{"rpm", io::json_number(row.rpm)},
+                    {"mass_flow_kg_s", io::json_number(row.mass_flow_kg_s)},
+                    {"mass_flow_ci_kg_s", io::json_number(row.mass_flow_ci_kg_s)},
+                    {"fill_ratio", io::json_number(row.fill_ratio)},
+                    {"axial_velocity_m_s", io::json_number(row.axial_velocity_m_s)},
+                    {"torque_Nm", io::json_number(row.torque_nm)},
+                    {"power_W", io::json_number(row.power_w)},
+                    {"plug_flow_bound_kg_s", io::json_number(row.plug_flow_bound_kg_s)},
+                    {"volumetric_efficiency", io::json_number(row.volumetric_efficiency)},
+                    {"steady_start_s", io::json_number(row.steady_start_s)},
+                    {"wall_time_s", io::json_number(row.wall_time_s)}});
+  }
+  return {{"case", c.name},
+          {"overrides", overrides_text(c.overrides)},
+          {"jobs", sweep.jobs},
+          {"wall_time_s", io::json_number(sweep.wall_time_s)},
+          {"confidence_interval", "MSER-5 truncation, then batch means with a Student-t interval (run.json per speed)"},
+          {"rows", rows}};
 }
 
 io::Json density_search_json(const DemCase& c, const dem::DensitySearchResult& r, double target) {

@@ -38,11 +38,26 @@ TEST(DemCase, ShippedCardsLoadWithTheStudyGeometry) {
     EXPECT_DOUBLE_EQ(c.conveyor.tube_inner_diameter_m, 0.13);
   }
   const auto full = pipeline::load_dem_case(models / "cases" / "study_full.toml");
-  EXPECT_DOUBLE_EQ(full.conveyor.feed_length_m, 0.5);
+  EXPECT_DOUBLE_EQ(full.conveyor.feed_length_m, 0.1);  // shortened: docs/conveyor.md "Scale and stiffness"
+  EXPECT_DOUBLE_EQ(full.conveyor.tube_end_m, 0.3);
   EXPECT_DOUBLE_EQ(full.conveyor.speed_rpm, 100.0);  // the geometry card's calibration speed
   EXPECT_DOUBLE_EQ(full.target_bulk_density_kg_m3, 500.13);
   EXPECT_DOUBLE_EQ(full.density.container_radius_m, 0.1);
   EXPECT_EQ(full.conveyor.contacts.model.normal, dem::NormalLaw::jkr);
+  // Scale choice (docs/conveyor.md "Scale and stiffness"): the periodic default's spheres pass the 5 mm flight-tube
+  // clearance, the full default's do not; both keep the study's density, Poisson ratio and optimum coefficients.
+  const auto slice = pipeline::load_dem_case(models / "cases" / "study_periodic.toml");
+  const double clearance = 0.5 * (slice.conveyor.tube_inner_diameter_m - slice.conveyor.screw.flight_outer_diameter_m);
+  EXPECT_LT(2.0 * slice.conveyor.particles.radius_max_m, clearance);
+  EXPECT_GT(2.0 * full.conveyor.particles.radius_min_m, clearance);
+  for (const auto* c : {&slice, &full}) {
+    EXPECT_DOUBLE_EQ(c->conveyor.particles.material.density_kg_m3, 1320.0);
+    EXPECT_DOUBLE_EQ(c->conveyor.particles.material.poisson_ratio, 0.25);
+    EXPECT_DOUBLE_EQ(c->conveyor.contacts.particle_particle.friction, 0.437);
+    EXPECT_DOUBLE_EQ(c->conveyor.contacts.particle_wall.friction, 0.609);
+    EXPECT_DOUBLE_EQ(c->conveyor.contacts.particle_particle.surface_energy_j_m2, 0.364);
+    EXPECT_DOUBLE_EQ(c->conveyor.bulk_density_kg_m3, 500.13);
+  }
   const auto tiny = pipeline::load_dem_case(models / "cases" / "tiny_full.toml");
   EXPECT_DOUBLE_EQ(tiny.conveyor.tube_end_m, 0.2);
   EXPECT_DOUBLE_EQ(tiny.conveyor.screw.flight_end_m, 0.2);
@@ -118,4 +133,103 @@ TEST(DemCase, FailedRunLeavesNothingHalfWritten) {
   o.vtk_every = 1;
   EXPECT_THROW(pipeline::run_dem_case(c, o), Error);
   EXPECT_TRUE(fs::is_empty(dir)) << "left files behind";
+}
+
+namespace {
+// The InputError message of `f`, or "" when it does not throw one.
+template <class F>
+std::string input_error_of(F f) {
+  try {
+    f();
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return {};
+}
+}  // namespace
+
+TEST(DemCase, OverridesSetCaseMaterialAndGeometryKeysThroughTheSchema) {
+  const fs::path card = models / "cases" / "tiny_periodic.toml";
+  const auto base = pipeline::load_dem_case(card);
+  auto c = pipeline::load_dem_case(card, {{"particle_particle.friction", "0.3"},
+                                          {"particles.density_kg_m3", "1100"},
+                                          {"particle_wall.rolling_friction", "0.02"},
+                                          {"particle_particle.surface_energy_j_m2", "0.1"},
+                                          {"model.normal", "jkr"},
+                                          {"run.duration_s", "0.1"},
+                                          {"periodic.fill_level", "0.25"},
+                                          {"geometry.screw.flight_thickness_m", "0.004"}});
+  EXPECT_DOUBLE_EQ(c.conveyor.contacts.particle_particle.friction, 0.3);
+  EXPECT_DOUBLE_EQ(c.conveyor.particles.material.density_kg_m3, 1100.0);
+  EXPECT_DOUBLE_EQ(c.conveyor.contacts.particle_wall.rolling_friction, 0.02);
+  EXPECT_DOUBLE_EQ(c.conveyor.contacts.particle_particle.surface_energy_j_m2, 0.1);
+  EXPECT_EQ(c.conveyor.contacts.model.normal, dem::NormalLaw::jkr);
+  EXPECT_DOUBLE_EQ(c.conveyor.duration_s, 0.1);
+  EXPECT_DOUBLE_EQ(c.conveyor.fill_level, 0.25);
+  EXPECT_DOUBLE_EQ(c.conveyor.screw.flight_thickness_m, 0.004);
+  // Untouched keys keep the card's values; the density test sees the overridden material too.
+  EXPECT_DOUBLE_EQ(c.conveyor.contacts.particle_wall.friction, base.conveyor.contacts.particle_wall.friction);
+  EXPECT_DOUBLE_EQ(c.density.particles.material.density_kg_m3, 1100.0);
+  EXPECT_EQ(c.overrides.size(), 8u);
+  // apply_overrides adds on top of what is there (a later value of the same key wins).
+  pipeline::apply_overrides(c, {{"particle_particle.friction", "0.6"}, {"particle_particle.restitution", "0.2"}});
+  EXPECT_DOUBLE_EQ(c.conveyor.contacts.particle_particle.friction, 0.6);
+  EXPECT_DOUBLE_EQ(c.conveyor.contacts.particle_particle.restitution, 0.2);
+  EXPECT_DOUBLE_EQ(c.conveyor.particles.material.density_kg_m3, 1100.0);
+  EXPECT_EQ(c.overrides.size(), 10u);
+  EXPECT_EQ(pipeline::overrides_text({{"a.b", "1"}, {"c", "x"}}), "a.b=1;c=x");
+  const auto kv = pipeline::parse_override(" particle_particle.friction = 0.3 ");
+  EXPECT_EQ(kv.first, "particle_particle.friction");
+  EXPECT_EQ(kv.second, "0.3");
+}
+
+TEST(DemCase, BadOverridesAreRefusedWithTheKeyAndTheLimit) {
+  const fs::path card = models / "cases" / "tiny_periodic.toml";
+  auto load_with = [&](const std::string& key, const std::string& value) {
+    return input_error_of([&] { pipeline::load_dem_case(card, {{key, value}}); });
+  };
+  std::string e = load_with("particle_particle.fricton", "0.3");
+  EXPECT_NE(e.find("did you mean 'particle_particle.friction'"), std::string::npos) << e;
+  e = load_with("particle_particle.friction", "12");  // schema range [0, 10]
+  EXPECT_NE(e.find("particle_particle.friction"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0, 10]"), std::string::npos) << e;
+  e = load_with("particle_particle.restitution", "fast");  // wrong type
+  EXPECT_NE(e.find("restitution"), std::string::npos) << e;
+  e = load_with("model.normal", "jkrr");  // choices
+  EXPECT_NE(e.find("jkr"), std::string::npos) << e;
+  e = load_with("operation.speed_rpm", "500");  // the geometry's operating range 60..150 r/min
+  EXPECT_NE(e.find("150"), std::string::npos) << e;
+  e = input_error_of([] { pipeline::parse_override("friction0.3"); });
+  EXPECT_NE(e.find("KEY=VALUE"), std::string::npos) << e;
+}
+
+TEST(DemCase, BadConveyorGeometryIsRefusedNamingKeyAndLimit) {
+  // Each case of issue 4's "bad input": the message names the key and the limit.
+  const fs::path periodic = models / "cases" / "tiny_periodic.toml";
+  const fs::path full = models / "cases" / "tiny_full.toml";
+  auto error_of = [](const fs::path& card, const pipeline::CardOverrides& o) {
+    return input_error_of([&] { pipeline::load_dem_case(card, o); });
+  };
+  // Screw larger than the tube.
+  std::string e = error_of(periodic, {{"screw.flight_outer_diameter_m", "0.14"}});
+  EXPECT_NE(e.find("tube.inner_diameter_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("clearance"), std::string::npos) << e;
+  // Zero clearance.
+  e = error_of(periodic, {{"tube.inner_diameter_m", "0.12"}});
+  EXPECT_NE(e.find("clearance"), std::string::npos) << e;
+  EXPECT_NE(e.find("0.12"), std::string::npos) << e;
+  // Hopper outlet missing the tube's inlet opening (wider than the tube).
+  e = error_of(full, {{"hopper.width_m", "0.2"}});
+  EXPECT_NE(e.find("hopper.width_m"), std::string::npos) << e;
+  EXPECT_NE(e.find("0.13"), std::string::npos) << e;
+  // Fill level above 1 (schema range).
+  e = error_of(periodic, {{"periodic.fill_level", "1.2"}});
+  EXPECT_NE(e.find("periodic.fill_level"), std::string::npos) << e;
+  EXPECT_NE(e.find("1]"), std::string::npos) << e;
+  // Mass-flow sensor plane (the tube end) inside the feed section or before the tube start.
+  e = error_of(full, {{"geometry_override.feed_length_m", "0.3"}});  // tube end 0.2 m
+  EXPECT_NE(e.find("feed"), std::string::npos) << e;
+  // Shaft thicker than the flight.
+  e = error_of(periodic, {{"screw.shaft_diameter_m", "0.125"}});
+  EXPECT_NE(e.find("shaft_diameter_m"), std::string::npos) << e;
 }

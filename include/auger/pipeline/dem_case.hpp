@@ -6,6 +6,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "auger/dem/bulk_density.hpp"
@@ -23,6 +24,9 @@ const io::TableSpec& material_card_spec();
 /// Schema of a DEM case card: mode, geometry and material card paths, overrides, run, periodic, hopper, density.
 const io::TableSpec& dem_case_card_spec();
 
+/// Card-key overrides, each (key, value) as on the command line: `particle_particle.friction` = `0.3`.
+using CardOverrides = std::vector<std::pair<std::string, std::string>>;
+
 struct DemCase {
   std::string name;
   std::string source;            ///< the case card's path
@@ -33,16 +37,37 @@ struct DemCase {
   double target_bulk_density_kg_m3 = 500.13;  ///< the material card's bulk density (the calibration target)
   double density_tolerance = 0.005;
   int density_seeds = 3;
+  CardOverrides overrides;       ///< applied on top of the cards, in order (recorded in the run record)
 };
 
-/// Loads a case card and the cards it names (paths relative to the case card's directory). Throws InputError
-/// (file, key, value, did-you-mean) for bad cards.
-DemCase load_dem_case(const std::filesystem::path& case_card);
+/// Loads a case card and the cards it names (paths relative to the case card's directory), then applies the
+/// overrides (see apply_overrides). Throws InputError (file, key, value, did-you-mean) for bad cards.
+DemCase load_dem_case(const std::filesystem::path& case_card, const CardOverrides& overrides = {});
+
+/// Sets card keys on top of the loaded case: each key is a dotted key of the case card (`run.duration_s`,
+/// `periodic.fill_level`, `operation.speed_rpm`), the material card (`particle_particle.friction`,
+/// `particles.density_kg_m3`, `bulk_density_kg_m3`) or the geometry card (`screw.pitch_m`), optionally prefixed
+/// `case.`, `material.` or `geometry.` (without a prefix the case card is searched first, then the material
+/// card, then the geometry card). Each value is validated by the key's schema entry exactly as in a card (type,
+/// range, choices; strings may be written without quotes) and the case is rebuilt from its cards with all
+/// overrides so far, so derived values and cross-checks are redone. Unknown keys: InputError with did-you-mean;
+/// out-of-range values: InputError with the limit. Appends to c.overrides.
+void apply_overrides(DemCase& c, const CardOverrides& overrides);
+
+/// Splits "KEY=VALUE" (the CLI's --set); throws InputError without '=' or with an empty key or value.
+std::pair<std::string, std::string> parse_override(const std::string& text);
+/// "key=value;key=value" (the run record's `overrides` column; empty without overrides).
+std::string overrides_text(const CardOverrides& overrides);
 
 struct DemRunOptions {
   std::optional<double> rpm;            ///< overrides the card's speed
   std::filesystem::path out_dir;        ///< empty: no files
   int vtk_every = 0;                    ///< write VTK frames every n-th output step (0: none)
+  /// Restart checkpoints every n-th output step into out_dir/checkpoint (0: none; needs out_dir).
+  int checkpoint_every = 0;
+  std::filesystem::path resume_dir;     ///< continue from the checkpoint in this directory (empty: fresh run)
+  int threads = 0;                      ///< OpenMP threads of the run (0: default)
+  std::size_t stop_after_checkpoints = 0;  ///< tests: stop after this many checkpoints (no files but them)
   std::function<void(const std::string&)> progress;
 };
 
@@ -57,6 +82,35 @@ struct DemRunOutcome {
 /// staging directory inside out_dir first and moved into place only when the run succeeded; on failure the
 /// staging directory is removed, so nothing half-written stays.
 DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options);
+
+struct DemSweepOptions {
+  std::filesystem::path out_dir;        ///< sweep.csv, sweep.json, mass_flow_vs_speed.png, rpm_<speed>/ per run
+  int jobs = 1;                         ///< runs at the same time (threads; each run gets cores/jobs threads)
+  std::function<void(const std::string&)> progress;
+};
+
+struct DemSweepRow {
+  double rpm = 0.0;
+  double mass_flow_kg_s = 0.0, mass_flow_ci_kg_s = 0.0;
+  double fill_ratio = 0.0, axial_velocity_m_s = 0.0, torque_nm = 0.0, power_w = 0.0;
+  double plug_flow_bound_kg_s = 0.0, volumetric_efficiency = 0.0;
+  double steady_start_s = 0.0, wall_time_s = 0.0;
+};
+
+struct DemSweepResult {
+  std::vector<DemSweepRow> rows;             ///< in the order of the speeds given
+  std::vector<dem::RunRecord> records;       ///< full record of each run
+  int jobs = 1;
+  double wall_time_s = 0.0;
+  std::vector<std::filesystem::path> files;  ///< sweep files written (the runs' folders too)
+};
+
+/// Runs the case at each speed (validated against the geometry card's operating range), `jobs` at a time, each
+/// deterministic (its own seed from the card, the result independent of the thread count). Writes with
+/// out_dir: sweep.csv, sweep.json, rpm_<speed>/ (run.json, run.csv, samples.csv) and mass_flow_vs_speed.png (mass
+/// flow with its CI against speed, and the plug-flow bound ρ_b·A·p·n), when gnuplot is available.
+DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, const DemSweepOptions& options);
+io::Json sweep_json(const DemCase& c, const DemSweepResult& sweep);
 
 /// The record as JSON: {"case": ..., "columns": {name: value...}, "holdup_per_pitch_kg": [...], ...}.
 io::Json run_record_json(const dem::RunRecord& record, const dem::ConveyorResult& result);
