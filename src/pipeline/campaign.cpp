@@ -141,6 +141,7 @@ CampaignOutcome run_campaign(const CampaignCard& card, Evaluator& evaluator, con
   ro.cache_dir = options.cache_dir.empty() ? options.out_dir / "cache" : options.cache_dir;
   ro.jobs = options.jobs;
   ro.progress = options.progress;
+  ro.distribution = options.distribution;
   Runner runner(evaluator, ro);
   CampaignOutcome out;
   Stages st(card, runner, out);
@@ -464,9 +465,19 @@ CampaignOutcome run_campaign(const CampaignCard& card, Evaluator& evaluator, con
   try {
     out.optimum = stats::optimize_to_target(out.reduced_fit, target, oo);
   } catch (const InputError& e) {
-    throw ModelError(std::string("campaign optimisation: ") + e.what() +
-                     ". The measured target is outside what the fitted surface reaches in the design region; check the path "
-                     "stage (steepest_path.csv) and the response-surface ranges.");
+    // The target lies outside what the fitted surface reaches in the design region: report the closest
+    // achievable point (the extreme of ŷ on the target's side) and carry on with it, saying so.
+    const auto range = stats::reachable_range(out.reduced_fit);
+    const bool above = target > range.max;
+    out.optimum = stats::optimize_extreme(out.reduced_fit, above ? stats::Goal::maximise : stats::Goal::minimise, oo);
+    out.target_reached = false;
+    std::ostringstream n;
+    n << "optimisation: the target " << fmt(target, 4) << " kg/s is outside the reachable range [" << fmt(range.min, 5) << ", "
+      << fmt(range.max, 5) << "] kg/s of the fitted surface over the design region (" << e.what()
+      << "); the closest achievable point (the " << (above ? "maximum" : "minimum") << " of the surface, " << fmt(out.optimum.prediction.value, 5)
+      << " kg/s) is reported and verified instead. Widen the allowed ranges or the path (steepest_path.csv) to reach the target.";
+    out.notes.push_back(n.str());
+    say("NOTE: " + n.str());
   }
   {
     std::vector<std::string> h{"run"};
@@ -490,6 +501,7 @@ CampaignOutcome run_campaign(const CampaignCard& card, Evaluator& evaluator, con
     rj["backward_elimination"] = steps;
     rep.text("fit_reduced.json", io::to_json_text(rj), out.files);
     Json oj = optimum_to_json(out.optimum, data.factor_names);
+    oj["target_reached"] = out.target_reached;
     rep.text("optimum.json", io::to_json_text(oj), out.files);
     cj["response_surface"] = {{"design", out.rs_factors.size() >= 3 ? "box_behnken" : "central_composite_face_centred"},
                               {"full", fj}, {"reduced", rj}, {"optimum", oj}};
@@ -538,6 +550,7 @@ CampaignOutcome run_campaign(const CampaignCard& card, Evaluator& evaluator, con
 
   // ---- (5) verification ---------------------------------------------------------------------------------------
   const auto calibrated = with(out.optimum.actual);
+  out.calibrated = calibrated;
   {
     const auto v = st.evaluate("verification", verification_stage, {calibrated}, {card.target_speed_rpm}, card.verification_replicates);
     if (!v[0].ok) throw ModelError("campaign verification: every run at the optimum failed (" + v[0].reason + ")");

@@ -7,6 +7,7 @@
 #include "auger/core/error.hpp"
 #include "auger/io/atomic_file.hpp"
 #include "auger/pipeline/campaign.hpp"
+#include "auger/pipeline/model_evaluators.hpp"
 
 namespace auger::pipeline {
 
@@ -85,6 +86,18 @@ io::TableSpec make_spec() {
       .string("measured_csv", std::string{}, {}, "CSV beside the card with columns speed_rpm, mass_flow_kg_s (\"\" = none)");
   root.table(w);
 
+  io::TableSpec d("dem", "DEM backend only: the case every design point runs (its material card supplies the intrinsic properties)");
+  d.string("case", std::string{}, {}, "case card, relative to this card's directory, e.g. \"../cases/study_periodic.toml\"")
+      .string("cohesion_scaling", "none", {"none", "bulk_stress", "bond_number"},
+              "how jkr_surface_energy (for the real particles) is carried to the case's coarse spheres: as given, "
+              "γ' = sγ (bulk cohesive stress) or γ' = s²γ (Bond number), s = case radius / original_radius_m")
+      .real("original_radius_m", "m", 5e-5, 1e-9, 1.0, "radius of the real particles (study: 0.1 mm flour)");
+  root.table(d);
+
+  io::TableSpec rd("reduced", "Reduced backend only: the model card");
+  rd.string("card", std::string{}, {}, "reduced-model card, relative to this card's directory, e.g. \"../reduced/wheat_flour_default.toml\"");
+  root.table(rd);
+
   io::TableSpec a("analytic", "Analytic backend only: y = intercept + Σ linear_j x_j + Σ quadratic_j x_j², x coded on the "
                               "screening ranges, times (speed/target speed)^speed_exponent, plus noise");
   a.real("intercept", "kg/s", 0.0, -inf, inf, "value at the screening centre")
@@ -104,6 +117,12 @@ std::filesystem::path beside_card(const std::string& source, const std::string& 
   for (const auto& part : rel)
     if (part == "..")
       throw InputError(source, "'" + key + "' = \"" + name + "\" leaves the card's directory", "put the file beside the card");
+  return std::filesystem::path(source).parent_path() / rel;
+}
+/// A model file (case card, reduced card) named relative to the campaign card; may live in a sibling directory.
+std::filesystem::path model_file(const std::string& source, const std::string& name) {
+  const std::filesystem::path rel(name);
+  if (rel.is_absolute()) return rel;
   return std::filesystem::path(source).parent_path() / rel;
 }
 }  // namespace
@@ -190,6 +209,16 @@ CampaignCard parse_campaign_card(const std::string& text, const std::string& sou
   const auto& w = root.table("speed_sweep");
   c.sweep_speeds_rpm = w.reals("speeds_rpm");
   if (!w.string("measured_csv").empty()) c.measured_sweep_csv = beside_card(source, w.string("measured_csv"), "speed_sweep.measured_csv");
+  const auto& d = root.table("dem");
+  if (!d.string("case").empty()) c.dem_case = model_file(source, d.string("case"));
+  c.dem_cohesion_scaling = d.string("cohesion_scaling");
+  c.dem_original_radius_m = d.real("original_radius_m");
+  if (!root.table("reduced").string("card").empty()) c.reduced_card = model_file(source, root.table("reduced").string("card"));
+  if (c.backend == "dem" && c.dem_case.empty())
+    throw InputError(source + ": [dem] case", "backend = \"dem\" but no case card is named", "add [dem] case = \"../cases/study_periodic.toml\"");
+  if (c.backend == "reduced" && c.reduced_card.empty())
+    throw InputError(source + ": [reduced] card", "backend = \"reduced\" but no model card is named",
+                     "add [reduced] card = \"../reduced/wheat_flour_default.toml\"");
   const auto& a = root.table("analytic");
   c.analytic_intercept = a.real("intercept");
   c.analytic_linear = a.reals("linear");
@@ -209,12 +238,12 @@ CampaignCard load_campaign_card(const std::filesystem::path& path) {
 }
 
 std::unique_ptr<Evaluator> make_evaluator(const CampaignCard& card) {
-  if (card.backend != "analytic")
-    throw InputError(card.source.string() + ": [campaign] backend",
-                     "backend '" + card.backend + "' is not available to campaigns in this build yet (the " +
-                         (card.backend == "dem" ? std::string("DEM conveyor evaluator") : std::string("reduced-model evaluator")) +
-                         " is a later increment; see docs/campaigns.md)",
-                     "set backend = \"analytic\" with an [analytic] table to exercise the pipeline");
+  std::vector<std::string> names;
+  for (const auto& f : card.factors) names.push_back(f.name);
+  for (const auto& [n, v] : card.fixed) names.push_back(n);
+  if (card.backend == "dem")
+    return std::make_unique<DemEvaluator>(card.dem_case, names, CohesionScalingRule{card.dem_cohesion_scaling, card.dem_original_radius_m});
+  if (card.backend == "reduced") return std::make_unique<ReducedEvaluator>(ReducedEvaluator::from_card_file(card.reduced_card, names));
   const CampaignCard c = card;  // the function keeps its own copy of the coefficients
   auto f = [c](const EvaluationInput& in) {
     double y = c.analytic_intercept;

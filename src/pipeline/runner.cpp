@@ -43,7 +43,30 @@ std::string result_text(const EvaluationResult& r) {
   j["std_error_kg_s_hex"] = hex_double(r.std_error_kg_s);
   j["mass_flow_kg_s"] = io::json_number(r.mass_flow_kg_s);
   j["std_error_kg_s"] = io::json_number(r.std_error_kg_s);
+  if (!r.record_json.empty()) j["record"] = r.record_json;
   return j.dump();
+}
+
+FailureKind failure_from_string(const std::string& s) {
+  for (auto k : {FailureKind::none, FailureKind::solver_error, FailureKind::not_finite, FailureKind::no_steady_state})
+    if (to_string(k) == s) return k;
+  return FailureKind::other;
+}
+
+/// A record as JSON for the exchange between ranks (doubles as exact hex).
+io::Json record_to_json(std::size_t index, const RunRecord& r) {
+  io::Json j;
+  j["index"] = index;
+  j["ok"] = r.result.ok();
+  j["failure"] = to_string(r.result.failure);
+  j["reason"] = r.result.reason;
+  j["result"] = result_text(r.result);
+  j["key"] = r.key;
+  j["cached"] = r.cached;
+  j["attempts"] = r.attempts;
+  j["attempt_errors"] = r.attempt_errors;
+  j["rank"] = r.rank;
+  return j;
 }
 
 double parse_hex(const std::string& s) {
@@ -127,6 +150,7 @@ bool Runner::load_cached(RunRecord& record) {
     const auto r = io::Json::parse(body);
     record.result = EvaluationResult::success(parse_hex(r.at("mass_flow_kg_s_hex").get<std::string>()),
                                               parse_hex(r.at("std_error_kg_s_hex").get<std::string>()));
+    if (r.contains("record")) record.result.record_json = r.at("record").get<std::string>();
     if (!std::isfinite(record.result.mass_flow_kg_s)) throw std::runtime_error("non-finite cached response");
     record.cached = true;
     return true;
@@ -185,13 +209,42 @@ RunRecord Runner::execute(const EvaluationInput& input) {
   return rec;
 }
 
-std::vector<RunRecord> Runner::run(const std::vector<EvaluationInput>& inputs, const std::string& stage) {
-  std::vector<RunRecord> out(inputs.size());
+void Runner::report_missing(const std::vector<EvaluationInput>& inputs, const std::string& stage) {
+  if (options_.cache_dir.empty() || inputs.empty()) return;
+  std::vector<std::size_t> missing;
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    std::string key;
+    try {
+      key = sha256_hex(canonical_input(inputs[i], evaluator_.backend(), evaluator_.version()));
+    } catch (const std::exception&) {
+      missing.push_back(i);
+      continue;
+    }
+    if (!fs::exists(cache_path(key))) missing.push_back(i);
+  }
+  stats_.missing_at_start += static_cast<long>(missing.size());
+  if (!options_.progress || missing.size() == inputs.size()) return;  // a fresh stage: nothing to report
+  std::ostringstream line;
+  line << stage << ": " << inputs.size() - missing.size() << " of " << inputs.size() << " runs in the cache";
+  if (missing.empty()) {
+    line << "; nothing to run";
+  } else {
+    line << "; to run: point" << (missing.size() > 1 ? "s " : " ");
+    for (std::size_t k = 0; k < missing.size(); ++k) line << (k ? ", " : "") << missing[k] + 1;
+  }
+  options_.progress(line.str());
+}
+
+std::vector<RunRecord> Runner::run_indices(const std::vector<EvaluationInput>& inputs, const std::vector<std::size_t>& indices,
+                                           const std::string& stage) {
+  std::vector<RunRecord> out(indices.size());
   std::mutex m;
   std::size_t done = 0, computed = 0;
   double computed_seconds = 0;
+  const int rank = options_.distribution ? options_.distribution->rank() : 0;
   LocalExecutor exec(options_.jobs);
-  exec.for_each(inputs.size(), [&](std::size_t i) {
+  exec.for_each(indices.size(), [&](std::size_t k) {
+    const std::size_t i = indices[k];
     const auto t0 = std::chrono::steady_clock::now();
     RunRecord rec;
     try {
@@ -201,33 +254,89 @@ std::vector<RunRecord> Runner::run(const std::vector<EvaluationInput>& inputs, c
       rec.result = EvaluationResult::failure_of(FailureKind::other, e.what());
       rec.attempt_errors.push_back(e.what());
     }
+    rec.rank = rank;
     const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::lock_guard<std::mutex> lock(m);
     ++done;
-    ++stats_.runs;
-    stats_.evaluations += rec.attempts;
-    if (rec.attempts > 1) stats_.retries += rec.attempts - 1;
-    if (rec.cached) ++stats_.cache_hits;
-    if (!rec.result.ok()) ++stats_.failed;
     if (!rec.cached) {
       ++computed;
       computed_seconds += secs;
     }
     if (options_.progress) {
       std::ostringstream line;
-      line << stage << ": run " << done << "/" << inputs.size() << " (point " << i + 1 << ") ";
+      line << stage << ": run " << done << "/" << indices.size() << " (point " << i + 1 << ") ";
       if (rec.cached) line << "cached";
       else if (rec.result.ok()) line << "done in " << format_seconds(secs) << (rec.attempts > 1 ? " after a retry" : "");
       else line << "FAILED after " << rec.attempts << " attempts: " << (rec.attempt_errors.empty() ? rec.result.reason : rec.attempt_errors.back());
-      if (computed > 0 && done < inputs.size()) {
+      if (computed > 0 && done < indices.size()) {
         const double per_run = computed_seconds / static_cast<double>(computed);
-        const double left = per_run * static_cast<double>(inputs.size() - done) / static_cast<double>(exec.workers());
+        const double left = per_run * static_cast<double>(indices.size() - done) / static_cast<double>(exec.workers());
         line << ", ETA " << format_seconds(left);
       }
       options_.progress(line.str());
     }
-    out[i] = std::move(rec);
+    out[k] = std::move(rec);
   });
+  return out;
+}
+
+std::vector<RunRecord> Runner::run(const std::vector<EvaluationInput>& inputs, const std::string& stage) {
+  report_missing(inputs, stage);
+  std::vector<RunRecord> out(inputs.size());
+  Distribution* dist = options_.distribution;
+  const int size = dist ? dist->size() : 1, rank = dist ? dist->rank() : 0;
+  std::vector<std::size_t> mine;
+  for (std::size_t i = 0; i < inputs.size(); ++i)
+    if (static_cast<int>(i % static_cast<std::size_t>(size)) == rank) mine.push_back(i);
+  auto local = run_indices(inputs, mine, stage);
+  if (!dist || size == 1) {
+    for (std::size_t k = 0; k < mine.size(); ++k) out[mine[k]] = std::move(local[k]);
+  } else {
+    io::Json mine_json = io::Json::array();
+    for (std::size_t k = 0; k < mine.size(); ++k) mine_json.push_back(record_to_json(mine[k], local[k]));
+    const auto gathered = dist->all_gather(mine_json.dump());
+    std::vector<char> have(inputs.size(), 0);
+    for (std::size_t r = 0; r < gathered.size(); ++r) {
+      const auto arr = io::Json::parse(gathered[r]);
+      for (const auto& j : arr) {
+        const auto i = j.at("index").get<std::size_t>();
+        if (i >= inputs.size()) continue;
+        RunRecord rec;
+        rec.input = inputs[i];
+        rec.key = j.at("key").get<std::string>();
+        rec.cached = j.at("cached").get<bool>();
+        rec.attempts = j.at("attempts").get<int>();
+        rec.attempt_errors = j.at("attempt_errors").get<std::vector<std::string>>();
+        rec.rank = j.at("rank").get<int>();
+        if (j.at("ok").get<bool>()) {
+          const auto body = io::Json::parse(j.at("result").get<std::string>());
+          rec.result = EvaluationResult::success(parse_hex(body.at("mass_flow_kg_s_hex").get<std::string>()),
+                                                 parse_hex(body.at("std_error_kg_s_hex").get<std::string>()));
+          if (body.contains("record")) rec.result.record_json = body.at("record").get<std::string>();
+          // rank 0 keeps a complete cache even without a shared file system (identical bytes when shared)
+          if (rank == 0 && rec.rank != 0 && !rec.cached) store(rec);
+        } else {
+          rec.result = EvaluationResult::failure_of(failure_from_string(j.at("failure").get<std::string>()),
+                                                    j.at("reason").get<std::string>());
+        }
+        have[i] = 1;
+        out[i] = std::move(rec);
+      }
+    }
+    for (std::size_t i = 0; i < inputs.size(); ++i)
+      if (!have[i]) {  // cannot happen with a complete all_gather; kept so that a lost result is a marked point
+        out[i].input = inputs[i];
+        out[i].result = EvaluationResult::failure_of(FailureKind::other, "missing: rank " + std::to_string(i % static_cast<std::size_t>(size)) +
+                                                                             " delivered no result for this point");
+      }
+  }
+  for (const auto& rec : out) {
+    ++stats_.runs;
+    stats_.evaluations += rec.attempts;
+    if (rec.attempts > 1) stats_.retries += rec.attempts - 1;
+    if (rec.cached) ++stats_.cache_hits;
+    if (!rec.result.ok()) ++stats_.failed;
+  }
   return out;
 }
 

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <chrono>
 #include <optional>
 #include <cmath>
 #include <set>
@@ -10,6 +11,10 @@
 #include "auger/io/chart.hpp"
 #include "auger/io/csv.hpp"
 #include "auger/io/json.hpp"
+#include "auger/io/vtk_render.hpp"
+#include "auger/pipeline/campaign.hpp"
+#include "auger/pipeline/dem_case.hpp"
+#include "auger/pipeline/model_evaluators.hpp"
 #include "auger/pipeline/stats_report.hpp"
 #include "auger/pipeline/study.hpp"
 #include "auger/stats/anova.hpp"
@@ -628,6 +633,338 @@ StudyOutcome run_study(const StudyOptions& options) {
   rep.text("summary.md", md.str());
   rep.say("study: report written to " + options.out_dir.string() + " (" + std::to_string(rep.files.size()) + " files)");
   return {rep.files, findings};
+}
+
+}  // namespace auger::pipeline
+
+// ================================================================================================================
+// The main job: the study's calibration with live models (study.hpp, run_calibration_study).
+// ================================================================================================================
+
+namespace auger::pipeline {
+
+namespace {
+
+fs::path models_dir() { return fs::path(AUGER_MODELS_DIR); }
+
+Json number_map(const std::map<std::string, double>& m) {
+  Json j = Json::object();
+  for (const auto& [k, v] : m) j[k] = io::json_number(v);
+  return j;
+}
+
+}  // namespace
+
+CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  auto say = [&](const std::string& s) {
+    if (options.progress) options.progress("study: " + s);
+  };
+  if (options.backend != "reduced" && options.backend != "dem")
+    throw InputError("auger study --backend", "backend '" + options.backend + "' is not reduced or dem", "use --backend reduced or --backend dem");
+  if (options.out_dir.empty()) throw InputError("auger study", "no report directory", "pass --out DIR");
+  io::ensure_writable_directory(options.out_dir);
+  const bool charts = options.charts && io::chart_renderer_available();
+  CalibrationStudyOutcome out;
+  std::ostringstream md;
+  Json summary;
+
+  // ---- inputs ----------------------------------------------------------------------------------------------------
+  const fs::path case_path = !options.dem_case.empty() ? options.dem_case
+                             : options.quick         ? models_dir() / "cases" / "tiny_periodic.toml"
+                                                     : models_dir() / "cases" / "study_periodic.toml";
+  if (!fs::exists(case_path))
+    throw InputError("auger study", "DEM case '" + case_path.string() + "' does not exist", "pass an existing case card with --case");
+  const fs::path campaign_path = options.campaign_card.empty() ? models_dir() / "campaigns" / "wheat_flour_study.toml" : options.campaign_card;
+  CampaignCard card = load_campaign_card(campaign_path);
+  card.dem_case = case_path;
+  std::vector<double> dem_speeds = options.dem_sweep_rpm;
+  if (dem_speeds.empty()) dem_speeds = options.quick ? std::vector<double>{100, 140} : std::vector<double>{60, 100, 140};
+  const double target = card.target_mass_flow_kg_s, target_rpm = card.target_speed_rpm;
+  out.measured_kg_s = target;
+  out.measured_rpm = target_rpm;
+  const DemCase base_case = load_dem_case(case_path);
+  md << "# Wheat-flour screw conveyor: the reference study's calibration with live models\n\n"
+     << "Measured: " << fmt(target, 4) << " kg/s at " << fmt(target_rpm, 4) << " r/min, bulk density " << fmt(card.bulk_density_kg_m3, 5)
+     << " kg/m³. DEM case: `" << case_path.filename().string() << "` (" << (base_case.conveyor.mode == dem::ConveyorMode::periodic ? "periodic slice" : "full conveyor")
+     << "). Design points on the **" << options.backend << "** backend" << (options.quick ? " (quick mode: tiny test cases, not a calibration)" : "")
+     << ".\n\n";
+
+  // ---- (1) bulk density ---------------------------------------------------------------------------------------
+  say("bulk density: fill-and-scrape search of the particle density (" + case_path.filename().string() + ")");
+  dem::DensitySearchOptions dso;
+  dso.target_bulk_density_kg_m3 = card.bulk_density_kg_m3;
+  dso.relative_tolerance = base_case.density_tolerance;
+  dso.seeds = base_case.density_seeds;
+  dso.progress = [&](const std::string& s) { say("bulk density: " + s); };
+  const auto dens = dem::search_particle_density(base_case.density, dso);
+  out.particle_density_kg_m3 = dens.particle_density_kg_m3;
+  {
+    const auto dj = density_search_json(base_case, dens, card.bulk_density_kg_m3);
+    io::write_json(options.out_dir / "bulk_density.json", dj);
+    out.files.push_back("bulk_density.json");
+  }
+  md << "## 1. Bulk density (DEM fill-and-scrape)\n\nParticle density " << fmt(dens.particle_density_kg_m3, 5) << " ± "
+     << fmt(dens.standard_error_kg_m3, 3) << " kg/m³ gives a simulated bulk density " << fmt(dens.bulk_density_kg_m3, 5)
+     << " kg/m³ (target " << fmt(card.bulk_density_kg_m3, 5) << ", relative error " << fmt(100 * dens.relative_error, 3) << " %, "
+     << (dens.converged ? "converged" : "**not converged**") << ", " << dens.evaluations << " fill tests; packing fraction "
+     << fmt(dens.packing_fraction_mean, 4) << " ± " << fmt(dens.packing_fraction_sd, 3) << "). Used for every DEM run below (bulk_density.json).\n\n";
+  if (!dens.converged) out.notes.push_back("bulk density search did not reach its tolerance; the closest particle density is used");
+
+  // ---- (2) campaign ---------------------------------------------------------------------------------------------
+  card.backend = options.backend;
+  std::unique_ptr<Evaluator> evaluator;
+  try {
+    evaluator = make_evaluator(card);
+  } catch (const InputError& e) {
+    if (options.backend != "reduced" || !options.campaign_card.empty()) throw;
+    const std::string note = std::string("the reduced-model card with contact-parameter inputs is not usable (") + e.what() +
+                             "): the campaign calibrates the reduced model's own parameters instead (reduced_demo.toml), and the DEM "
+                             "verification and sweep runs use the case's own contact parameters — this is not a calibration of the DEM";
+    say("NOTE: " + note);
+    out.notes.push_back(note);
+    const fs::path fallback = models_dir() / "campaigns" / "reduced_demo.toml";
+    card = load_campaign_card(fallback);
+    card.dem_case = case_path;
+    evaluator = make_evaluator(card);
+  }
+  if (auto* d = dynamic_cast<DemEvaluator*>(evaluator.get())) d->set_progress({});
+  // every DEM run of a dem-backend campaign uses the calibrated particle density
+  if (options.backend == "dem") {
+    bool have = false;
+    for (auto& [n, v] : card.fixed)
+      if (n == "particle_density_kg_m3") v = dens.particle_density_kg_m3, have = true;
+    if (!have) card.fixed.emplace_back("particle_density_kg_m3", dens.particle_density_kg_m3);
+    evaluator = make_evaluator(card);
+  }
+  say("campaign (" + card.backend + " backend): screening, steepest path, response surface, optimum");
+  CampaignOptions co;
+  co.out_dir = options.out_dir / "campaign";
+  co.cache_dir = options.out_dir / "cache";
+  co.jobs = options.jobs;
+  co.charts = charts;
+  co.progress = [&](const std::string& s) { say(s); };
+  const CampaignOutcome camp = run_campaign(card, *evaluator, co);
+  for (const auto& f : camp.files) out.files.push_back("campaign/" + f);
+  for (std::size_t i = 0; i < camp.rs_factors.size(); ++i) out.optimum[camp.rs_factors[i].name] = camp.optimum.actual(static_cast<Eigen::Index>(i));
+  md << "## 2. Campaign: screening → steepest path → Box–Behnken → optimum (" << card.backend << " backend)\n\n"
+     << "Card `" << card.source.filename().string() << "`; full report: [campaign/summary.md](campaign/summary.md). Selected factors: ";
+  for (std::size_t i = 0; i < camp.selected.size(); ++i) md << (i ? ", " : "") << camp.selected[i];
+  md << ". Optimum:";
+  for (const auto& [k, v] : out.optimum) md << " " << k << " = " << fmt(v, 5) << ";";
+  md << " predicted " << fmt(camp.optimum.prediction.value, 5) << " kg/s, " << fmt(100 * card.confidence, 3) << " % PI ["
+     << fmt(camp.optimum.prediction.pi_low, 5) << ", " << fmt(camp.optimum.prediction.pi_high, 5) << "] kg/s.\n\n";
+  if (charts)
+    md << "![Pareto chart of effects](campaign/screening_pareto.png)\n\n![Steepest path](campaign/steepest_path.png)\n\n"
+       << "![Response surface](campaign/response_surface_contour.png)\n\n";
+
+  // ---- (3) verification on the DEM ------------------------------------------------------------------------------
+  DemEvaluator dem_ev(case_path, {}, {card.dem_cohesion_scaling, card.dem_original_radius_m});
+  std::map<std::string, double> dem_point;  // what the DEM runs get: the calibrated values it has inputs for
+  {
+    const auto names = dem_parameter_names();
+    std::vector<std::string> dropped;
+    for (const auto& [k, v] : camp.calibrated)
+      if (std::find(names.begin(), names.end(), k) != names.end()) dem_point[k] = v;
+      else dropped.push_back(k);
+    dem_point["particle_density_kg_m3"] = dens.particle_density_kg_m3;
+    if (!dropped.empty())
+      out.notes.push_back("the DEM has no input for " + std::to_string(dropped.size()) + " calibrated parameter(s) (" + [&] {
+        std::string s;
+        for (const auto& d : dropped) s += (s.empty() ? "" : ", ") + d;
+        return s;
+      }() + "): the DEM runs use the case's own values for them");
+  }
+  EvaluationInput vin;
+  vin.case_id = card.case_id();
+  vin.parameters = dem_point;
+  vin.speed_rpm = target_rpm;
+  vin.seed = mix_seed(card.seed ^ 0x5665726966ULL);
+  say("verification: DEM run at the optimum, " + fmt(target_rpm, 4) + " r/min (" + case_path.filename().string() + ")");
+  const DemCase vcase = dem_ev.case_for(vin);
+  DemRunOptions vro;
+  vro.out_dir = options.out_dir / "verification";
+  vro.vtk_every = options.vtk_every;
+  vro.progress = [&](const std::string& s) { say("verification: " + s); };
+  const DemRunOutcome vrun = run_dem_case(vcase, vro);
+  for (const auto& f : vrun.files) out.files.push_back(fs::relative(f, options.out_dir).string());
+  out.dem_kg_s = vrun.result.mass_flow_kg_s;
+  out.ci95_kg_s = vrun.result.mass_flow_ci_kg_s;
+  out.relative_error = (out.dem_kg_s - target) / target;
+  const bool steady = vrun.result.mass_flow.enough_data && 2 * vrun.result.mass_flow.warmup_samples <= vrun.result.samples.size();
+  if (!steady) out.notes.push_back("the verification run reached no clear steady state (MSER-5 truncation past half the run); its mean is reported as is");
+  md << "## 3. Verification: DEM at the optimum\n\nMass flow " << fmt(out.dem_kg_s, 5) << " ± " << fmt(out.ci95_kg_s, 3)
+     << " kg/s (batch-means " << fmt(100 * vcase.conveyor.confidence, 3) << " % CI, MSER-5 truncation at " << fmt(vrun.result.steady_start_s, 3)
+     << " s) against the measured " << fmt(target, 4) << " kg/s: relative error " << fmt(100 * out.relative_error, 3) << " % ("
+     << (std::abs(out.relative_error) <= 0.02 ? "within" : "**outside**") << " the issue's 2 %). The reduced model predicted "
+     << fmt(camp.optimum.prediction.value, 5) << " kg/s. Run files and the VTK series: `verification/` (conveyor.pvd).\n\n";
+  if (options.vtk_every > 0) {
+    try {
+      io::RunSnapshotOptions sno;
+      sno.title = "Verification run at the optimum, " + fmt(target_rpm, 4) + " r/min (colour: axial velocity, m/s)";
+      const auto info = io::render_run_snapshot(options.out_dir / "verification", options.out_dir / "verification_snapshot.png", sno);
+      out.files.push_back("verification_snapshot.png");
+      md << "![Snapshot of the verification run](verification_snapshot.png)\n\nSnapshot: frame " << info.frame.index << ", "
+         << info.particles << " particles, colour range ±" << fmt(info.velocity_limit_m_s, 3) << " m/s.\n\n";
+    } catch (const Error& e) {
+      out.notes.push_back(std::string("no snapshot of the verification run: ") + e.what());
+    }
+  }
+  if (charts) {
+    io::XYChart vc{"Verification at the optimum (" + fmt(target_rpm, 4) + " r/min)", "", "mass flow (kg/s)", {}, {}, false};
+    vc.series.push_back({"DEM at the optimum (95 % CI)", {1.0}, {out.dem_kg_s}, {out.ci95_kg_s}, io::SeriesStyle::ErrorBars});
+    const double pi_half = 0.5 * (camp.optimum.prediction.pi_high - camp.optimum.prediction.pi_low);
+    vc.series.push_back({"reduced-model prediction (PI)", {2.0}, {camp.optimum.prediction.value}, {pi_half}, io::SeriesStyle::ErrorBars});
+    vc.lines.push_back({target, "measured " + fmt(target, 4) + " kg/s", true});
+    io::render_png(vc, options.out_dir / "verification.png", 700, 500);
+    out.files.push_back("verification.png");
+    md << "![Verification](verification.png)\n\n";
+  }
+
+  // ---- (4) speed sweep: DEM and reduced side by side ----------------------------------------------------------
+  say("speed sweep: DEM at " + std::to_string(dem_speeds.size()) + " speeds, reduced model at " + std::to_string(options.reduced_sweep_rpm.size()));
+  std::vector<double> dem_flow(dem_speeds.size(), std::nan("")), dem_ci(dem_speeds.size(), std::nan(""));
+  {
+    RunnerOptions ro;
+    ro.cache_dir = options.out_dir / "cache";
+    ro.jobs = options.jobs;
+    ro.progress = [&](const std::string& s) { say(s); };
+    Runner runner(dem_ev, ro);
+    std::vector<EvaluationInput> ins;
+    for (std::size_t i = 0; i < dem_speeds.size(); ++i) {
+      EvaluationInput in = vin;
+      in.speed_rpm = dem_speeds[i];
+      in.seed = mix_seed(vin.seed + i + 1);
+      ins.push_back(in);
+    }
+    const auto recs = runner.run(ins, "speed sweep (DEM)");
+    for (std::size_t i = 0; i < recs.size(); ++i) {
+      if (!recs[i].result.ok()) {
+        out.notes.push_back("DEM sweep point " + fmt(dem_speeds[i], 4) + " r/min failed: " + recs[i].result.reason);
+        continue;
+      }
+      dem_flow[i] = recs[i].result.mass_flow_kg_s;
+      const auto rj = Json::parse(recs[i].result.record_json);
+      dem_ci[i] = rj.at("columns").at("mass_flow_ci_kg_s").is_number() ? rj.at("columns").at("mass_flow_ci_kg_s").get<double>() : std::nan("");
+    }
+  }
+  // the reduced model at the calibrated point (the campaign's own evaluator when it is the reduced one)
+  std::unique_ptr<Evaluator> reduced_ev;
+  if (card.backend == "reduced") {
+    reduced_ev = make_evaluator(card);
+  }
+  auto reduced_at = [&](double rpm) {
+    if (!reduced_ev) return std::nan("");
+    EvaluationInput in;
+    in.case_id = card.case_id();
+    in.parameters = camp.calibrated;
+    in.speed_rpm = rpm;
+    const auto r = reduced_ev->evaluate(in);
+    return r.ok() ? r.mass_flow_kg_s : std::nan("");
+  };
+  std::vector<double> red_speeds = options.reduced_sweep_rpm;
+  for (double v : dem_speeds)
+    if (std::find(red_speeds.begin(), red_speeds.end(), v) == red_speeds.end()) red_speeds.push_back(v);
+  std::sort(red_speeds.begin(), red_speeds.end());
+  std::vector<double> red_flow;
+  for (double v : red_speeds) red_flow.push_back(reduced_at(v));
+  {
+    io::CsvWriter w({"rpm", "dem_kg_s", "dem_ci95_kg_s", "reduced_kg_s", "reduced_error_percent"});
+    Json sj = Json::array();
+    md << "## 4. Speed sweep\n\n| speed (r/min) | DEM (kg/s) | DEM 95 % CI | reduced (kg/s) | reduced − DEM (%) |\n|---:|---:|---:|---:|---:|\n";
+    for (std::size_t i = 0; i < dem_speeds.size(); ++i) {
+      const double r = reduced_at(dem_speeds[i]);
+      const double e = 100 * (r - dem_flow[i]) / dem_flow[i];
+      w.row(std::vector<std::string>{io::format_double(dem_speeds[i]), std::isnan(dem_flow[i]) ? "" : io::format_double(dem_flow[i]),
+                                     std::isnan(dem_ci[i]) ? "" : io::format_double(dem_ci[i]), std::isnan(r) ? "" : io::format_double(r),
+                                     std::isnan(e) ? "" : io::format_double(e)});
+      sj.push_back({{"rpm", dem_speeds[i]}, {"dem_kg_s", io::json_number(dem_flow[i])}, {"dem_ci95_kg_s", io::json_number(dem_ci[i])},
+                    {"reduced_kg_s", io::json_number(r)}});
+      md << "| " << fmt(dem_speeds[i], 4) << " | " << (std::isnan(dem_flow[i]) ? "failed" : fmt(dem_flow[i], 5)) << " | "
+         << (std::isnan(dem_ci[i]) ? "" : "± " + fmt(dem_ci[i], 3)) << " | " << (std::isnan(r) ? "" : fmt(r, 5)) << " | "
+         << (std::isnan(e) ? "" : fmt(e, 3)) << " |\n";
+      out.sweep_rpm.push_back(dem_speeds[i]);
+      out.sweep_dem_kg_s.push_back(dem_flow[i]);
+      out.sweep_reduced_kg_s.push_back(r);
+    }
+    md << "\n";
+    io::write_file_atomic(options.out_dir / "speed_sweep.csv", w.str());
+    out.files.push_back("speed_sweep.csv");
+    summary["sweep"] = sj;
+    if (charts) {
+      io::XYChart ch{"Mass flow against screw speed (calibrated parameters)", "screw speed (r/min)", "mass flow (kg/s)", {}, {}, false};
+      io::Series d{"DEM (95 % CI)", {}, {}, {}, io::SeriesStyle::ErrorBars};
+      for (std::size_t i = 0; i < dem_speeds.size(); ++i)
+        if (!std::isnan(dem_flow[i])) {
+          d.x.push_back(dem_speeds[i]);
+          d.y.push_back(dem_flow[i]);
+          d.y_error.push_back(std::isnan(dem_ci[i]) ? 0.0 : dem_ci[i]);
+        }
+      ch.series.push_back(d);
+      io::Series rs{"reduced model", {}, {}, {}, io::SeriesStyle::LinesPoints};
+      for (std::size_t i = 0; i < red_speeds.size(); ++i)
+        if (!std::isnan(red_flow[i])) {
+          rs.x.push_back(red_speeds[i]);
+          rs.y.push_back(red_flow[i]);
+        }
+      if (!rs.x.empty()) ch.series.push_back(rs);
+      ch.series.push_back({"measured", {target_rpm}, {target}, {}, io::SeriesStyle::Points});
+      io::render_png(ch, options.out_dir / "mass_flow_vs_speed.png", 800, 500);
+      out.files.push_back("mass_flow_vs_speed.png");
+      md << "![Mass flow against speed](mass_flow_vs_speed.png)\n\n";
+    }
+  }
+
+  // ---- (5) the study's printed tables, re-analysed ----------------------------------------------------------------
+  say("re-analysis of the study's printed tables");
+  StudyOptions so;
+  so.card = options.reference_card.empty() ? builtin_study_card() : options.reference_card;
+  so.out_dir = options.out_dir / "reference_study";
+  so.charts = charts;
+  so.progress = options.progress;
+  const auto ref = run_study(so);
+  for (const auto& f : ref.files) out.files.push_back("reference_study/" + f);
+  md << "## 5. The study's printed tables, re-analysed\n\nRecomputed from the study's own data: "
+     << "[reference_study/summary.md](reference_study/summary.md). " << ref.findings.size()
+     << " discrepancies between the printed study and the recomputation:\n\n";
+  for (const auto& f : ref.findings) md << "- " << f << "\n";
+  md << "\n";
+
+  // ---- summary ----------------------------------------------------------------------------------------------------
+  out.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!out.notes.empty()) {
+    md << "## Notes\n\n";
+    for (const auto& n : out.notes) md << "- " << n << "\n";
+    md << "\n";
+  }
+  md << "Wall time " << fmt(out.wall_s, 3) << " s.\n";
+  summary["measured_kg_s"] = target;
+  summary["measured_rpm"] = target_rpm;
+  summary["backend"] = card.backend;
+  summary["campaign_card"] = card.source.string();
+  summary["dem_case"] = case_path.string();
+  summary["quick"] = options.quick;
+  summary["bulk_density"] = {{"target_kg_m3", card.bulk_density_kg_m3}, {"particle_density_kg_m3", dens.particle_density_kg_m3},
+                             {"standard_error_kg_m3", dens.standard_error_kg_m3}, {"simulated_kg_m3", dens.bulk_density_kg_m3},
+                             {"converged", dens.converged}};
+  summary["selected"] = camp.selected;
+  summary["optimum"] = number_map(out.optimum);
+  summary["calibrated"] = number_map(camp.calibrated);
+  summary["predicted_kg_s"] = {{"value", io::json_number(camp.optimum.prediction.value)},
+                               {"pi_low", io::json_number(camp.optimum.prediction.pi_low)},
+                               {"pi_high", io::json_number(camp.optimum.prediction.pi_high)}};
+  summary["verification"] = {{"dem_kg_s", io::json_number(out.dem_kg_s)}, {"ci95_kg_s", io::json_number(out.ci95_kg_s)},
+                             {"relative_error", io::json_number(out.relative_error)}, {"steady", steady},
+                             {"rpm", target_rpm}, {"dem_parameters", number_map(dem_point)}};
+  summary["reference_study_findings"] = ref.findings.size();
+  summary["notes"] = out.notes;
+  summary["wall_s"] = out.wall_s;
+  io::write_json(options.out_dir / "summary.json", summary);
+  io::write_file_atomic(options.out_dir / "summary.md", md.str());
+  out.files.push_back("summary.json");
+  out.files.push_back("summary.md");
+  say("report written to " + options.out_dir.string() + " (" + std::to_string(out.files.size()) + " files, " + fmt(out.wall_s, 3) + " s)");
+  return out;
 }
 
 }  // namespace auger::pipeline

@@ -310,12 +310,11 @@ TEST(CampaignCard, SchemaRejectsBadCards) {
   EXPECT_THROW(parse_campaign_card(t, "typo.toml"), auger::InputError);
   std::string dem = card_text;
   dem.replace(dem.find("\"analytic\""), 10, "\"dem\"");
-  const auto c = parse_campaign_card(dem, "dem.toml");
-  EXPECT_THROW(make_evaluator(c), auger::InputError);
+  EXPECT_THROW(parse_campaign_card(dem, "dem.toml"), auger::InputError);  // backend dem names no [dem] case
 }
 
 TEST(CampaignCard, BuiltInCardsLoad) {
-  for (const char* name : {"analytic_demo.toml", "wheat_flour_reference.toml"}) {
+  for (const char* name : {"analytic_demo.toml", "wheat_flour_reference.toml", "wheat_flour_study.toml"}) {
     const auto c = load_campaign_card(fs::path(AUGER_SOURCE_DIR) / "models" / "campaigns" / name);
     EXPECT_EQ(c.factors.size(), 7u) << name;
     EXPECT_DOUBLE_EQ(c.target_mass_flow_kg_s, 0.805);

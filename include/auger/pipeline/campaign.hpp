@@ -69,6 +69,11 @@ struct CampaignCard {
   int verification_replicates = 3;
   std::vector<double> sweep_speeds_rpm{60, 80, 100, 120, 140};
   std::filesystem::path measured_sweep_csv;  ///< columns speed_rpm, mass_flow_kg_s (empty: none)
+  // dem backend: the case card and the cohesion scaling rule; reduced backend: the model card
+  std::filesystem::path dem_case;
+  std::string dem_cohesion_scaling = "none";
+  double dem_original_radius_m = 5e-5;
+  std::filesystem::path reduced_card;
   // analytic backend: y = intercept + Σ linear_j x_j + Σ quadratic_j x_j² (x coded on the screening ranges),
   // times (speed/target speed)^speed_exponent, plus Gaussian noise
   double analytic_intercept = 0;
@@ -81,8 +86,8 @@ struct CampaignCard {
 CampaignCard load_campaign_card(const std::filesystem::path& path);
 CampaignCard parse_campaign_card(const std::string& text, const std::string& source);
 
-/// The evaluator a card names. Throws InputError for a backend not available in this build (dem, reduced: later
-/// increments), naming what to use instead.
+/// The evaluator a card names (analytic polynomial, DemEvaluator on [dem] case, ReducedEvaluator on [reduced]
+/// card). Throws InputError for a missing case/model file or a parameter name the backend has no input for.
 std::unique_ptr<Evaluator> make_evaluator(const CampaignCard& card);
 
 struct CampaignOptions {
@@ -91,6 +96,7 @@ struct CampaignOptions {
   int jobs = 1;
   bool charts = true;
   std::function<void(const std::string&)> progress;
+  Distribution* distribution = nullptr;  ///< MPI ranks (mpi_executor.hpp); null: local
 };
 
 /// A point that failed and was dropped from its stage's analysis.
@@ -122,6 +128,8 @@ struct CampaignOutcome {
   stats::AnovaResult full_anova, reduced_anova;
   std::vector<stats::EliminationStep> eliminated;
   stats::OptimumResult optimum;
+  bool target_reached = true;                 ///< false: the target is outside the fitted surface's range; optimum = closest point
+  std::map<std::string, double> calibrated;   ///< every parameter at the optimum (selected factors, holds, fixed)
   // verification
   std::vector<double> verification_runs_kg_s;
   double verification_mean_kg_s = 0, verification_error_percent = 0;

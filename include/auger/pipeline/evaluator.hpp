@@ -2,8 +2,8 @@
 // One model run of a calibration campaign. An Evaluator turns a named parameter set (factor values in actual units,
 // fixed parameters, screw speed, seed) into the response (steady mass flow, with its standard error where the
 // backend has one) and a status. It is called once per design point (seconds to hours each), never in a hot loop,
-// so a virtual call is the right price. Backends: AnalyticEvaluator (a given function: tests and demos), later the
-// DEM conveyor run and the reduced model (see docs/campaigns.md for their status).
+// so a virtual call is the right price. Backends: AnalyticEvaluator (a given function: tests and demos),
+// DemEvaluator and ReducedEvaluator (model_evaluators.hpp).
 #include <atomic>
 #include <cstdint>
 #include <functional>
@@ -35,6 +35,9 @@ struct EvaluationResult {
   std::string reason;                                               ///< why it failed, in words ("" when ok)
   double mass_flow_kg_s = std::numeric_limits<double>::quiet_NaN();  ///< steady mass flow (the default response)
   double std_error_kg_s = std::numeric_limits<double>::quiet_NaN();  ///< its standard error; NaN: backend has none
+  /// The full run record as JSON text (DEM: run_record_json(); reduced: the steady state and the parameters
+  /// used), "" when the backend has none. Stored in the cache entry with the result (and covered by its checksum).
+  std::string record_json;
 
   bool ok() const { return status == EvaluationStatus::ok; }
   static EvaluationResult success(double mass_flow_kg_s, double std_error_kg_s = std::numeric_limits<double>::quiet_NaN());

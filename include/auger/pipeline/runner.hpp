@@ -14,8 +14,15 @@
 // Interruption: each finished run is on disk before the next progress line, so a killed campaign started again
 // reruns only the points it had not finished.
 //
-// Distribution: the runner hands index ranges to an Executor. LocalExecutor runs them on a thread pool; a
-// rank-partitioned MPI executor (later increment, docs/campaigns.md) can implement the same interface.
+// Distribution: the runner hands index ranges to an Executor (LocalExecutor: a thread pool). Under MPI every rank
+// runs the same campaign (the designs are deterministic from the card and the results so far); with a
+// Distribution the runner evaluates only the points i with i mod size == rank, then exchanges the finished
+// records with all_gather, so every rank holds every result in input order and the analysis (and its tables) is
+// the same as the local run's (mpi_executor.hpp).
+//
+// Resume report: before a stage runs, the points already in the cache are counted and the missing ones listed
+// ("screening: 7 of 13 runs in the cache; to run: points 2, 4, ..."), so an interrupted run (a killed rank)
+// shows what is left.
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -47,11 +54,22 @@ class LocalExecutor : public Executor {
   int workers_;
 };
 
+/// The ranks of a distributed campaign (implemented over MPI in mpi_executor.cpp; tests may fake it).
+class Distribution {
+ public:
+  virtual ~Distribution() = default;
+  virtual int rank() const = 0;
+  virtual int size() const = 0;
+  /// Collective: every rank passes its text and receives all ranks' texts in rank order.
+  virtual std::vector<std::string> all_gather(const std::string& text) = 0;
+};
+
 struct RunnerOptions {
   std::filesystem::path cache_dir;  ///< empty: no cache
   int jobs = 1;                     ///< concurrent evaluations (each may itself be multi-threaded)
   int max_attempts = 2;             ///< a failed run is retried once
   std::function<void(const std::string&)> progress;  ///< progress lines (may be empty)
+  Distribution* distribution = nullptr;  ///< null: every point runs here
 };
 
 /// One run as executed.
@@ -62,10 +80,12 @@ struct RunRecord {
   bool cached = false;   ///< taken from the cache
   int attempts = 0;      ///< evaluations performed for it in this session (0 when cached)
   std::vector<std::string> attempt_errors;  ///< reason of every failed attempt
+  int rank = 0;          ///< the rank that produced it (0 without a distribution)
 };
 
 struct RunnerStatistics {
   long runs = 0, evaluations = 0, cache_hits = 0, retries = 0, failed = 0, corrupt_entries = 0;
+  long missing_at_start = 0;  ///< points not in the cache when their stage started (with a cache directory)
 };
 
 /// The canonical text of an input (what the cache key hashes). Throws InputError for parameter names containing
@@ -83,6 +103,9 @@ class Runner {
 
  private:
   RunRecord execute(const EvaluationInput& input);
+  std::vector<RunRecord> run_indices(const std::vector<EvaluationInput>& inputs, const std::vector<std::size_t>& indices,
+                                     const std::string& stage);
+  void report_missing(const std::vector<EvaluationInput>& inputs, const std::string& stage);
   bool load_cached(RunRecord& record);
   void store(const RunRecord& record);
   Evaluator& evaluator_;

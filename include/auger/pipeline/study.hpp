@@ -5,6 +5,7 @@
 // beside the recomputed one. Later stages (DEM and reduced-model campaigns) extend the same entry point.
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -32,5 +33,45 @@ StudyOutcome run_study(const StudyOptions& options);
 
 /// The built-in case: models/studies/wheat_flour_reference.toml in the source tree.
 std::filesystem::path builtin_study_card();
+
+// ---- the main job: the study's calibration with live models ---------------------------------------------------
+
+/// `auger study`: the reference study's calibration on the built-in wheat-flour case —
+///   (1) bulk density: the DEM fill-and-scrape test and a Brent search of the particle density (case [density]);
+///   (2) PB screening → steepest ascent → Box–Behnken → optimum: a campaign (campaign.hpp) on the reduced model
+///       (backend "reduced", milliseconds a run) or on the DEM (backend "dem", every design point a DEM run;
+///       cached, so resumable);
+///   (3) verification: a DEM run of the case at the optimum (particle density from (1)), its batch-means CI, the
+///       error against the measured mass flow; VTK frames of the run;
+///   (4) speed sweep: DEM at a few speeds and the reduced model at every speed, side by side;
+///   (5) the re-analysis of the study's printed tables (run_study) as one section;
+/// with charts, a Markdown report (summary.md) and summary.json.
+struct CalibrationStudyOptions {
+  std::filesystem::path out_dir;          ///< report directory
+  std::filesystem::path reference_card;   ///< study card of the re-analysis section (default: builtin_study_card())
+  std::filesystem::path campaign_card;    ///< default: models/campaigns/wheat_flour_study.toml
+  std::filesystem::path dem_case;         ///< verification / sweep / density case (default: study_periodic; quick: tiny_periodic)
+  std::string backend = "reduced";        ///< backend of the design points: "reduced" or "dem"
+  bool quick = false;                     ///< tiny DEM cases, fewer DEM sweep points (tests: under a minute)
+  std::vector<double> dem_sweep_rpm;      ///< DEM sweep speeds (default 60, 100, 140; quick 100, 140)
+  std::vector<double> reduced_sweep_rpm{60, 70, 80, 90, 100, 110, 120, 130, 140};
+  int vtk_every = 5;                      ///< VTK frame every n-th output step of the verification run (0: none)
+  int jobs = 1;
+  bool charts = true;
+  std::function<void(const std::string&)> progress;
+};
+
+struct CalibrationStudyOutcome {
+  std::vector<std::string> files;                 ///< relative to out_dir
+  double measured_kg_s = 0, measured_rpm = 100;
+  std::map<std::string, double> optimum;          ///< calibrated factor values (campaign units)
+  double particle_density_kg_m3 = 0;              ///< from the density search
+  double dem_kg_s = 0, ci95_kg_s = 0, relative_error = 0;  ///< verification
+  std::vector<double> sweep_rpm, sweep_dem_kg_s, sweep_reduced_kg_s;
+  double wall_s = 0;
+  std::vector<std::string> notes;
+};
+
+CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& options);
 
 }  // namespace auger::pipeline

@@ -1,0 +1,248 @@
+// DEM and reduced-model evaluators: closed-form checks of the reduced steady state, parameter mapping, cohesion
+// scaling, failure kinds, and the run record carried through the cache.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+
+#include "auger/core/error.hpp"
+#include "auger/io/json.hpp"
+#include "auger/pipeline/campaign.hpp"
+#include "auger/pipeline/model_evaluators.hpp"
+#include "auger/pipeline/runner.hpp"
+
+namespace fs = std::filesystem;
+using namespace auger::pipeline;
+
+namespace {
+
+const fs::path models = fs::path(AUGER_SOURCE_DIR) / "models";
+
+fs::path scratch(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("auger_evaluator_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// Full-fill capacity of the study's screw, from the geometry alone: rho_b * pi/4 (D_f^2 - d_s^2) * p * n.
+double capacity_kg_s(double rpm) {
+  return 500.13 * std::numbers::pi / 4 * (0.12 * 0.12 - 0.035 * 0.035) * 0.1 * rpm / 60.0;
+}
+
+TEST(ReducedEvaluator, SteadyFlowIsEfficiencyTimesFillTimesCapacity) {
+  auto ev = ReducedEvaluator::from_card_file(models / "reduced" / "wheat_flour_default.toml", {"volumetric_efficiency", "max_fill"});
+  EvaluationInput in;
+  in.speed_rpm = 100;
+  in.parameters = {{"volumetric_efficiency", 0.8}, {"max_fill", 0.9}};
+  const auto r = ev.evaluate(in);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  // Without back-flow and with a fast intake (tau_in n k = 0.083, deficit ~1e-6) the steady flow is
+  // eta0 * phi_max * capacity; 1e-4 relative covers the intake deficit.
+  EXPECT_NEAR(r.mass_flow_kg_s / (0.8 * 0.9 * capacity_kg_s(100)), 1.0, 1e-4);
+  EXPECT_TRUE(std::isnan(r.std_error_kg_s));  // deterministic model: no standard error
+  const auto j = auger::io::Json::parse(r.record_json);
+  EXPECT_DOUBLE_EQ(j.at("parameters").at("volumetric_efficiency").get<double>(), 0.8);
+  EXPECT_DOUBLE_EQ(j.at("parameters").at("max_fill").get<double>(), 0.9);
+  // proportional to speed
+  in.speed_rpm = 60;
+  EXPECT_NEAR(ev.evaluate(in).mass_flow_kg_s / (0.8 * 0.9 * capacity_kg_s(60)), 1.0, 1e-4);
+}
+
+TEST(ReducedEvaluator, UnknownParameterIsRefusedWhenMade) {
+  try {
+    (void)ReducedEvaluator::from_card_file(models / "reduced" / "wheat_flour_default.toml", {"pp_static_friction"});
+    FAIL() << "expected InputError";
+  } catch (const auger::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("pp_static_friction"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("volumetric_efficiency"), std::string::npos);  // lists the accepted names
+  }
+  EXPECT_THROW((void)ReducedEvaluator::from_card_file(models / "reduced" / "no_such_card.toml", {}), auger::InputError);
+}
+
+TEST(ReducedEvaluator, PointOutsideTheModelDomainIsAFailedPoint) {
+  auto ev = ReducedEvaluator::from_card_file(models / "reduced" / "wheat_flour_default.toml", {"max_fill"});
+  EvaluationInput in;
+  in.parameters = {{"max_fill", -0.5}};
+  const auto r = ev.evaluate(in);
+  EXPECT_FALSE(r.ok());
+  EXPECT_NE(r.reason.find("max_fill"), std::string::npos) << r.reason;
+}
+
+TEST(ReducedEvaluator, VersionChangesWithTheCardText) {
+  const auto dir = scratch("version");
+  const auto card = models / "reduced" / "wheat_flour_default.toml";
+  std::string text;
+  {
+    std::ifstream f(card);
+    text.assign(std::istreambuf_iterator<char>(f), {});
+  }
+  auto a = ReducedEvaluator::from_card_file(card, {});
+  const auto pos = text.find("volumetric_efficiency = 0.933");
+  ASSERT_NE(pos, std::string::npos);
+  std::string changed = text;
+  changed.replace(pos, 29, "volumetric_efficiency = 0.934");
+  std::ofstream(dir / "c.toml") << changed;
+  auto b = ReducedEvaluator::from_card_file(dir / "c.toml", {});
+  EXPECT_NE(a.version(), b.version());
+}
+
+TEST(DemEvaluator, MapsTheStudyFactorsOntoTheCaseAndScalesCohesion) {
+  const auto case_card = models / "cases" / "tiny_periodic.toml";
+  DemEvaluator ev(case_card, {"pp_static_friction", "pw_rolling_friction", "jkr_surface_energy"}, {"bond_number", 5e-5});
+  EvaluationInput in;
+  in.speed_rpm = 120;
+  in.seed = 42;
+  in.parameters = {{"pp_static_friction", 0.33}, {"pw_rolling_friction", 0.12}, {"jkr_surface_energy", 0.2}};
+  const auto c = ev.case_for(in);
+  EXPECT_DOUBLE_EQ(c.conveyor.contacts.particle_particle.friction, 0.33);
+  EXPECT_DOUBLE_EQ(c.conveyor.contacts.particle_wall.rolling_friction, 0.12);
+  EXPECT_DOUBLE_EQ(c.conveyor.speed_rpm, 120);
+  EXPECT_EQ(c.conveyor.seed, 42u);
+  // Bond-number rule: gamma' = s^2 gamma, s = case mean radius / 5e-5 m (Thakur et al. 2016)
+  const double r = 0.5 * (c.conveyor.particles.radius_min_m + c.conveyor.particles.radius_max_m);
+  const double s = r / 5e-5;
+  EXPECT_NEAR(c.conveyor.contacts.particle_particle.surface_energy_j_m2, s * s * 0.2, 1e-12 * s * s);
+  // the wall adhesion stays the material card's (the study calibrates none)
+  EXPECT_EQ(c.conveyor.contacts.particle_wall.surface_energy_j_m2, ev.base_case().conveyor.contacts.particle_wall.surface_energy_j_m2);
+  DemEvaluator bulk(case_card, {"jkr_surface_energy"}, {"bulk_stress", 5e-5});
+  EXPECT_NEAR(bulk.case_for(in).conveyor.contacts.particle_particle.surface_energy_j_m2, s * 0.2, 1e-12 * s);
+  EXPECT_NE(ev.version(), bulk.version());  // the scaling rule enters the cache key
+}
+
+TEST(DemEvaluator, RefusesUnknownNamesAndMissingCases) {
+  const auto case_card = models / "cases" / "tiny_periodic.toml";
+  EXPECT_THROW(DemEvaluator(case_card, {"particle_shear_modulus_pa"}), auger::InputError);
+  EXPECT_THROW(DemEvaluator(models / "cases" / "no_such_case.toml", {}), auger::InputError);
+  EXPECT_THROW(DemEvaluator(case_card, {}, {"bond_number", 0.0}), auger::InputError);
+}
+
+// A copy of the tiny case with another [run] table, beside absolute geometry/material paths.
+fs::path tiny_case_with_run(const fs::path& dir, const std::string& run_table) {
+  const auto p = dir / "case.toml";
+  std::ofstream(p) << "name = \"tiny_variant\"\nmode = \"periodic\"\ngeometry = \"" << (models / "geometries" / "study_conveyor.toml").string()
+                   << "\"\nmaterial = \"" << (models / "materials" / "test_coarse_spheres.toml").string()
+                   << "\"\n[operation]\nspeed_rpm = 150.0\n[periodic]\nfill_level = 0.3\n" << run_table;
+  return p;
+}
+
+TEST(DemEvaluator, TinyRunGivesASteadyFlowWithItsStandardErrorAndRecord) {
+  const auto case_card = models / "cases" / "tiny_periodic.toml";
+  DemEvaluator ev(case_card, {"pp_static_friction"});
+  EvaluationInput in;
+  in.speed_rpm = 150;
+  in.seed = 3;
+  in.parameters = {{"pp_static_friction", 0.4}};
+  const auto r = ev.evaluate(in);
+  ASSERT_TRUE(r.ok()) << r.reason;
+  EXPECT_GT(r.mass_flow_kg_s, 0.0);
+  // a periodic slice cannot carry more than the plug-flow bound rho_b A p n at its fill level (≤ 1 × bound)
+  const auto j = auger::io::Json::parse(r.record_json);
+  const auto& cols = j.at("columns");
+  EXPECT_LE(r.mass_flow_kg_s, cols.at("plug_flow_bound_kg_s").get<double>());
+  EXPECT_DOUBLE_EQ(cols.at("friction_pp").get<double>(), 0.4);
+  EXPECT_DOUBLE_EQ(cols.at("mass_flow_kg_s").get<double>(), r.mass_flow_kg_s);
+  EXPECT_GT(r.std_error_kg_s, 0.0);
+  EXPECT_TRUE(std::isfinite(r.std_error_kg_s));
+}
+
+TEST(DemEvaluator, TooShortARunIsNoSteadyState) {
+  const auto dir = scratch("short");
+  // 0.06 s sampled every 0.02 s: 3 samples for 5 batches — MSER-5/batch means cannot give a steady mean
+  const auto card = tiny_case_with_run(dir, "[run]\nduration_s = 0.06\nsample_interval_s = 0.02\noutput_interval_s = 0.02\nbatches = 5\n");
+  DemEvaluator ev(card, {});
+  EvaluationInput in;
+  in.speed_rpm = 150;
+  const auto r = ev.evaluate(in);
+  EXPECT_FALSE(r.ok());
+  EXPECT_EQ(r.failure, FailureKind::no_steady_state) << r.reason;
+}
+
+TEST(Runner, RecordTravelsThroughTheCache) {
+  const auto dir = scratch("record");
+  auto ev = ReducedEvaluator::from_card_file(models / "reduced" / "wheat_flour_default.toml", {"max_fill"});
+  RunnerOptions o;
+  o.cache_dir = dir / "cache";
+  EvaluationInput in;
+  in.parameters = {{"max_fill", 0.95}};
+  Runner first(ev, o);
+  const auto a = first.run({in}, "t");
+  Runner second(ev, o);
+  const auto b = second.run({in}, "t");
+  ASSERT_TRUE(b[0].cached);
+  EXPECT_EQ(a[0].result.record_json, b[0].result.record_json);
+  EXPECT_FALSE(b[0].result.record_json.empty());
+}
+
+TEST(CampaignCard, DemBackendNeedsAnExistingCase) {
+  const auto dir = scratch("card");
+  const std::string base = R"([campaign]
+title = "t"
+backend = "dem"
+[target]
+[[factor]]
+name = "pp_static_friction"
+low = 0.2
+high = 0.4
+[[factor]]
+name = "pw_static_friction"
+low = 0.2
+high = 0.4
+)";
+  EXPECT_THROW((void)parse_campaign_card(base, (dir / "a.toml").string()), auger::InputError);  // no [dem] case
+  const auto card = parse_campaign_card(base + "[dem]\ncase = \"missing_case.toml\"\n", (dir / "a.toml").string());
+  try {
+    (void)make_evaluator(card);
+    FAIL() << "expected InputError";
+  } catch (const auger::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing_case.toml"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ReducedCampaign, DemoCardReachesTheTarget) {
+  const auto dir = scratch("reduced_campaign");
+  const auto card = load_campaign_card(models / "campaigns" / "reduced_demo.toml");
+  CampaignOptions o;
+  o.out_dir = dir;
+  o.charts = false;
+  const auto out = run_campaign(card, o);
+  // deterministic model: the verification run is the model itself at the optimum, which the fitted quadratic put
+  // at the target; over a path step's box the quadratic's error is a fraction of a per cent
+  EXPECT_LT(std::abs(out.verification_error_percent), 1.0);
+  EXPECT_TRUE(out.failed.empty());
+  EXPECT_GE(out.selected.size(), 2u);
+  // volumetric efficiency and max fill multiply the capacity: both must be selected
+  EXPECT_NE(std::find(out.selected.begin(), out.selected.end(), "volumetric_efficiency"), out.selected.end());
+  EXPECT_NE(std::find(out.selected.begin(), out.selected.end(), "max_fill"), out.selected.end());
+}
+
+}  // namespace
+
+namespace {
+
+TEST(ReducedCampaign, UnreachableTargetReportsTheClosestPoint) {
+  const auto dir = scratch("unreachable");
+  auto card = load_campaign_card(models / "campaigns" / "reduced_demo.toml");
+  // the flow cannot exceed the full-fill capacity rho_b A p n = 0.8625 kg/s at 100 r/min (closed form, the
+  // study's screw): a target of 2 kg/s is out of reach whatever the parameters
+  card.target_mass_flow_kg_s = 2.0;
+  CampaignOptions o;
+  o.out_dir = dir;
+  o.charts = false;
+  const auto out = run_campaign(card, o);
+  EXPECT_FALSE(out.target_reached);
+  EXPECT_LE(out.optimum.prediction.value, capacity_kg_s(100) * 1.01);
+  EXPECT_GE(out.optimum.prediction.value, out.optimum.range.max - 1e-9);  // the closest point: the surface's maximum
+  bool noted = false;
+  for (const auto& n : out.notes) noted = noted || n.find("closest achievable point") != std::string::npos;
+  EXPECT_TRUE(noted);
+}
+
+}  // namespace
