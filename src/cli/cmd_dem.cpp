@@ -1,9 +1,13 @@
-// `auger dem run|density`: the screw-conveyor DEM experiment from a case card and the bulk-density calibration.
+// `auger dem run|sweep|density`: the screw-conveyor DEM experiment from a case card, a speed sweep, and the
+// bulk-density calibration.
 #include <cstdio>
 #include <memory>
 #include <sstream>
+#include <string>
+#include <vector>
 
 #include "auger/core/error.hpp"
+#include "auger/core/text.hpp"
 #include "auger/pipeline/dem_case.hpp"
 #include "command.hpp"
 
@@ -18,10 +22,29 @@ struct DemRunCliOptions {
   std::string out;
   int vtk_every = 0;
   std::string format = "text";
+  std::vector<std::string> sets;
+  int checkpoint_every = 0;
+  std::string resume;
 };
+
+struct DemSweepCliOptions {
+  std::string card;
+  std::string rpms;
+  int jobs = 1;
+  std::vector<std::string> sets;
+  std::string out;
+  std::string format = "text";
+};
+
+pipeline::CardOverrides parse_sets(const std::vector<std::string>& sets) {
+  pipeline::CardOverrides out;
+  for (const auto& s : sets) out.push_back(pipeline::parse_override(s));
+  return out;
+}
 
 struct DemDensityCliOptions {
   std::string card;
+  std::vector<std::string> sets;
   double target = 0.0;
   double tolerance = 0.0;  // 0: the card's
   int seeds = 0;           // 0: the card's
@@ -35,11 +58,13 @@ std::string fmt(double v) {  // five significant digits for the human-readable s
 }
 
 void run_dem(const DemRunCliOptions& o) {
-  const pipeline::DemCase c = pipeline::load_dem_case(o.card);
+  const pipeline::DemCase c = pipeline::load_dem_case(o.card, parse_sets(o.sets));
   pipeline::DemRunOptions opts;
   if (o.has_rpm) opts.rpm = o.rpm;
   opts.out_dir = o.out;
   opts.vtk_every = o.vtk_every;
+  opts.checkpoint_every = o.checkpoint_every;
+  opts.resume_dir = o.resume;
   opts.progress = [](const std::string& line) { progress("dem run: " + line); };
   const auto outcome = pipeline::run_dem_case(c, opts);
   const auto& r = outcome.result;
@@ -57,14 +82,51 @@ void run_dem(const DemRunCliOptions& o) {
     << "torque           " << fmt(r.torque_nm.mean) << " N m, power " << fmt(r.power_w.mean) << " W\n"
     << "mass balance     inserted " << r.ledger.inserted_count() << " = in system " << r.in_system_count
     << " + discharged " << r.ledger.discharged_count() << " (checked " << r.ledger.checks() << " times)\n";
+  if (r.mean_overlap_ratio > 0.0) {
+    t << "overlap          mean " << fmt(100.0 * r.mean_overlap_ratio) << " % of the radius, largest "
+      << fmt(100.0 * r.max_overlap_ratio) << " %\n";
+  }
   for (const auto& f : outcome.files) t << "wrote " << f.string() << "\n";
   OutputOptions out;
   out.format = o.format;
   emit(out, t.str(), j);
 }
 
+void run_sweep(const DemSweepCliOptions& o) {
+  const pipeline::DemCase c = pipeline::load_dem_case(o.card, parse_sets(o.sets));
+  std::vector<double> rpms;
+  for (const auto& item : split_list(o.rpms)) {
+    double v = 0.0;
+    if (!parse_finite_double(item, v) || !(v > 0.0)) {
+      throw InputError("--rpm", "'" + item + "' is not a positive speed", "give speeds like --rpm 60,80,100,120,140");
+    }
+    rpms.push_back(v);
+  }
+  if (rpms.empty()) throw InputError("--rpm", "no speed given", "give speeds like --rpm 60,80,100,120,140");
+  pipeline::DemSweepOptions opts;
+  opts.out_dir = o.out;
+  opts.jobs = o.jobs;
+  opts.progress = [](const std::string& line) { progress("dem sweep: " + line); };
+  const pipeline::DemSweepResult sweep = pipeline::run_dem_sweep(c, rpms, opts);
+  std::ostringstream t;
+  t << "Speed sweep of " << c.name << " (" << rpms.size() << " speeds, " << sweep.jobs << " parallel runs, "
+    << fmt(sweep.wall_time_s) << " s)\n"
+    << "   rpm   mass flow +- CI [kg/s]   bound [kg/s]   vol. eff.   fill   axial v [m/s]   torque [N m]   wall [s]\n";
+  for (const auto& row : sweep.rows) {
+    char line[256];
+    std::snprintf(line, sizeof line, "%6.4g   %9.4g +- %-9.3g   %12.4g   %9.4g   %5.3g   %13.4g   %12.4g   %8.3g\n",
+                  row.rpm, row.mass_flow_kg_s, row.mass_flow_ci_kg_s, row.plug_flow_bound_kg_s,
+                  row.volumetric_efficiency, row.fill_ratio, row.axial_velocity_m_s, row.torque_nm, row.wall_time_s);
+    t << line;
+  }
+  for (const auto& f : sweep.files) t << "wrote " << f.string() << "\n";
+  OutputOptions out;
+  out.format = o.format;
+  emit(out, t.str(), pipeline::sweep_json(c, sweep));
+}
+
 void run_density(const DemDensityCliOptions& o) {
-  const pipeline::DemCase c = pipeline::load_dem_case(o.card);
+  const pipeline::DemCase c = pipeline::load_dem_case(o.card, parse_sets(o.sets));
   dem::DensitySearchOptions opts;
   opts.target_bulk_density_kg_m3 = o.target;
   opts.relative_tolerance = o.tolerance > 0.0 ? o.tolerance : c.density_tolerance;
@@ -99,12 +161,37 @@ const CommandRegistrar reg(60, [](CLI::App& app) {
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--format", o->format, "text or json on standard output")
         ->check(CLI::IsMember({"text", "json"}))->capture_default_str();
+    cmd->add_option("--set", o->sets,
+                    "KEY=VALUE: set a case, material or geometry card key (e.g. particle_particle.friction=0.3); "
+                    "repeatable, validated like the card");
+    cmd->add_option("--checkpoint-every", o->checkpoint_every,
+                    "write a restart checkpoint to OUT/checkpoint every N-th output step (needs --out; 0: none)")
+        ->check(CLI::NonNegativeNumber);
+    cmd->add_option("--resume", o->resume, "continue the run from the checkpoint in DIR (same case and --set)");
     cmd->callback([o] {
       if (o->vtk_every > 0 && o->out.empty()) {
         throw InputError("--vtk-every", "VTK frames need an output directory", "add --out DIR");
       }
+      if (o->checkpoint_every > 0 && o->out.empty()) {
+        throw InputError("--checkpoint-every", "checkpoints need an output directory", "add --out DIR");
+      }
       run_dem(*o);
     });
+  }
+  {
+    auto o = std::make_shared<DemSweepCliOptions>();
+    CLI::App* cmd = dem->add_subcommand(
+        "sweep", "Run a case at several screw speeds (parallel runs); writes sweep.csv, sweep.json and a PNG chart");
+    cmd->add_option("case", o->card, "case card (models/cases/*.toml)")->required()->check(CLI::ExistingFile);
+    cmd->add_option("--rpm", o->rpms, "comma-separated speeds [r/min], e.g. 60,80,100,120,140")->required();
+    cmd->add_option("--jobs", o->jobs, "runs at the same time (each deterministic; default 1)")
+        ->check(CLI::Range(1, 64))->capture_default_str();
+    cmd->add_option("--set", o->sets, "KEY=VALUE card override for every run (repeatable)");
+    cmd->add_option("--out", o->out, "output directory: sweep.csv, sweep.json, mass_flow_vs_speed.png, rpm_*/")
+        ->required();
+    cmd->add_option("--format", o->format, "text or json on standard output")
+        ->check(CLI::IsMember({"text", "json"}))->capture_default_str();
+    cmd->callback([o] { run_sweep(*o); });
   }
   {
     auto o = std::make_shared<DemDensityCliOptions>();
@@ -117,6 +204,7 @@ const CommandRegistrar reg(60, [](CLI::App& app) {
         ->check(CLI::Range(1e-4, 0.2));
     cmd->add_option("--seeds", o->seeds, "repeated pours for the uncertainty (default: the card's)")
         ->check(CLI::Range(2, 100));
+    cmd->add_option("--set", o->sets, "KEY=VALUE card override (repeatable)");
     add_output_options(cmd, o->output);
     cmd->callback([o] { run_density(*o); });
   }

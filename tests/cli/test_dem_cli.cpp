@@ -55,3 +55,75 @@ TEST(DemCli, BadInputExitsWithTwoAndSaysWhy) {
   EXPECT_NE(d.exit_code, 0);
   EXPECT_NE(d.err.find("--target"), std::string::npos) << d.err;
 }
+
+TEST(DemCli, SetOverridesReachTheRecordAndBadKeysExitWithTwo) {
+  const auto dir = scratch_dir("dem_set");
+  const auto r = run_auger("dem run " + cases +
+                           "tiny_periodic.toml --set particle_particle.friction=0.3 --set run.duration_s=0.2 "
+                           "--set particles.density_kg_m3=1100 --format json --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["columns"]["friction_pp"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(j["columns"]["particle_density_kg_m3"].get<double>(), 1100.0);
+  EXPECT_DOUBLE_EQ(j["columns"]["duration_s"].get<double>(), 0.2);
+  EXPECT_EQ(j["overrides"], "particle_particle.friction=0.3;run.duration_s=0.2;particles.density_kg_m3=1100");
+  // The time series carries kinetic energy, contacts and particle count.
+  const std::string samples = slurp(dir / "samples.csv");
+  for (const char* column : {"kinetic_energy_J", "contacts", "particles"}) {
+    EXPECT_NE(samples.find(column), std::string::npos) << column;
+  }
+  const auto bad = run_auger("dem run " + cases + "tiny_periodic.toml --set particle_particle.fricton=0.3");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("did you mean 'particle_particle.friction'"), std::string::npos) << bad.err;
+  const auto range = run_auger("dem run " + cases + "tiny_periodic.toml --set periodic.fill_level=1.5");
+  EXPECT_EQ(range.exit_code, 2);
+  EXPECT_NE(range.err.find("[0.001, 1]"), std::string::npos) << range.err;
+}
+
+TEST(DemCli, SweepWritesTableJsonAndChart) {
+  const auto dir = scratch_dir("dem_sweep");
+  const auto r = run_auger("dem sweep " + cases +
+                           "tiny_periodic.toml --rpm 80,140 --jobs 2 --set run.duration_s=0.2 --format json --out " +
+                           dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 2u);
+  EXPECT_DOUBLE_EQ(j["rows"][0]["rpm"].get<double>(), 80.0);
+  EXPECT_DOUBLE_EQ(j["rows"][1]["rpm"].get<double>(), 140.0);
+  for (const auto& row : j["rows"]) {
+    // ρ_b·π/4·(D² − d²)·p·n with the test material's ρ_b = 600 kg/m³ and the study screw.
+    const double bound = 600.0 * 0.25 * 3.141592653589793 * (0.12 * 0.12 - 0.035 * 0.035) * 0.1 *
+                         row["rpm"].get<double>() / 60.0;
+    EXPECT_NEAR(row["plug_flow_bound_kg_s"].get<double>(), bound, 1e-12 * bound);
+    EXPECT_NEAR(row["volumetric_efficiency"].get<double>(),
+                row["mass_flow_kg_s"].get<double>() / row["plug_flow_bound_kg_s"].get<double>(), 1e-12);
+    EXPECT_GT(row["wall_time_s"].get<double>(), 0.0);
+  }
+  EXPECT_TRUE(std::filesystem::exists(dir / "sweep.csv"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "sweep.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "rpm_80" / "run.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "rpm_140" / "samples.csv"));
+  if (std::filesystem::exists("/usr/bin/gnuplot")) {
+    EXPECT_TRUE(std::filesystem::exists(dir / "mass_flow_vs_speed.png"));
+  }
+  EXPECT_NE(r.err.find("dem sweep: 140 r/min"), std::string::npos) << r.err;  // progress per speed
+  // Speeds outside the geometry card's operating range are refused before anything runs.
+  const auto bad = run_auger("dem sweep " + cases + "tiny_periodic.toml --rpm 100,400 --out " + dir.string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("150"), std::string::npos) << bad.err;
+}
+
+TEST(DemCli, CheckpointAndResumeGiveTheUninterruptedRecord) {
+  const auto a = scratch_dir("dem_ckpt_a");
+  const auto b = scratch_dir("dem_ckpt_b");
+  const std::string card = cases + "tiny_periodic.toml --set run.duration_s=0.2 --checkpoint-every 2 --format json";
+  const auto whole = run_auger("dem run " + card + " --out " + a.string());
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  EXPECT_TRUE(std::filesystem::exists(a / "checkpoint" / "conveyor.state"));
+  // Resume the run from its own checkpoint folder (copied): the record is the same run's.
+  std::filesystem::copy(a / "checkpoint", b / "checkpoint", std::filesystem::copy_options::recursive);
+  const auto resumed = run_auger("dem run " + card + " --resume " + (b / "checkpoint").string() + " --out " + b.string());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(slurp(a / "run.csv"), slurp(b / "run.csv"));
+  EXPECT_EQ(slurp(a / "samples.csv"), slurp(b / "samples.csv"));
+}
