@@ -11,8 +11,10 @@
 
 #include "auger/calib/discrepancy.hpp"
 #include "auger/calib/discrepancy_model.hpp"
+#include "auger/calib/discrepancy_synth.hpp"
 #include "auger/calib/model_card.hpp"
 #include "auger/core/error.hpp"
+#include "auger/core/text.hpp"
 #include "auger/io/atomic_file.hpp"
 #include "auger/io/chart.hpp"
 #include "auger/io/csv.hpp"
@@ -107,23 +109,26 @@ Json diagnostics_json(const calib::Diagnostics& d) {
 }
 
 Json report_json(const calib::DiscrepancyReport& r, const std::vector<std::string>& notes, const calib::EmbeddedMechanismFit* embedded) {
+  // Keys of issue 7: selected, candidates [{effect, parameters, rmse, loo_rmse, aicc, delta_aicc, p_value}], base and
+  // extended {rmse, loo_rmse}, gain {loo_rmse_reduction_percent}, diagnostics; flows and RMSEs in kg/s.
   Json cands = Json::array();
   for (const auto& c : r.candidates)
-    cands.push_back({{"name", c.name},
+    cands.push_back({{"effect", c.name},
                      {"applicable", c.applicable},
                      {"not_applicable_reason", c.not_applicable_reason},
                      {"k", c.k},
+                     {"parameters", estimates_json(c.parameters)},
                      {"rss", json_number(c.applicable ? c.rss : NAN)},
-                     {"rmse_kg_s", json_number(c.applicable ? c.rmse : NAN)},
+                     {"rmse", json_number(c.applicable ? c.rmse : NAN)},
+                     {"loo_rmse", json_number(c.applicable ? c.loo_rmse : NAN)},
                      {"aicc", json_number(c.applicable ? c.aicc : NAN)},
                      {"delta_aicc", json_number(c.applicable ? c.delta_aicc : NAN)},
-                     {"loo_rmse_kg_s", json_number(c.applicable ? c.loo_rmse : NAN)},
                      {"f", json_number(c.f_test.available ? c.f_test.statistic : NAN)},
-                     {"p", json_number(c.f_test.available ? c.f_test.p_value : NAN)},
+                     {"p_value", json_number(c.f_test.available ? c.f_test.p_value : NAN)},
                      {"converged", c.converged},
+                     {"implausible", c.implausible},
                      {"passes_threshold", c.passes_threshold},
-                     {"chosen", c.chosen},
-                     {"parameters", estimates_json(c.parameters)},
+                     {"selected", c.chosen},
                      {"reading", c.reading},
                      {"explanation", c.explanation}});
   const auto& ch = r.chosen_candidate();
@@ -135,21 +140,22 @@ Json report_json(const calib::DiscrepancyReport& r, const std::vector<std::strin
          {"replicates", r.replicates},
          {"loo_scheme", r.loo_scheme},
          {"threshold", r.threshold},
-         {"baseline_fit", {{"rmse_kg_s", json_number(r.baseline.rmse)}, {"loo_rmse_kg_s", json_number(r.baseline.loo_rmse)},
-                           {"bias_kg_s", json_number(r.baseline.bias)}, {"parameters", estimates_json(r.baseline.parameters)}}},
-         {"diagnostics_before", diagnostics_json(r.before)},
+         {"selected", ch.name},
          {"candidates", cands},
-         {"chosen", ch.name},
-         {"gain", {{"loo_rmse_before_kg_s", json_number(r.baseline.loo_rmse)}, {"loo_rmse_after_kg_s", json_number(ch.loo_rmse)},
-                   {"reduction_percent", json_number(100 * (1 - ch.loo_rmse / r.baseline.loo_rmse))}}},
+         {"base", {{"rmse", json_number(r.baseline.rmse)}, {"loo_rmse", json_number(r.baseline.loo_rmse)},
+                   {"bias", json_number(r.baseline.bias)}, {"parameters", estimates_json(r.baseline.parameters)}}},
+         {"extended", {{"effect", ch.name}, {"rmse", json_number(ch.rmse)}, {"loo_rmse", json_number(ch.loo_rmse)},
+                       {"bias", json_number(ch.bias)}, {"parameters", estimates_json(ch.parameters)}}},
+         {"gain", {{"loo_rmse_reduction_percent", json_number(100 * (1 - ch.loo_rmse / r.baseline.loo_rmse))},
+                   {"loo_rmse_before", json_number(r.baseline.loo_rmse)}, {"loo_rmse_after", json_number(ch.loo_rmse)}}},
+         {"diagnostics", {{"before", diagnostics_json(r.before)}, {"after", diagnostics_json(r.after)}}},
          {"reading", ch.reading},
-         {"diagnostics_after", diagnostics_json(r.after)},
          {"summary", r.summary},
          {"notes", notes}};
   if (embedded)
-    j["model_embedded"] = {{"mechanism", embedded->mechanism}, {"available", embedded->available}, {"note", embedded->note},
-                           {"rmse_kg_s", json_number(embedded->available ? embedded->rmse : NAN)},
-                           {"loo_rmse_kg_s", json_number(embedded->available ? embedded->loo_rmse : NAN)},
+    j["model_embedded"] = {{"effect", embedded->mechanism}, {"available", embedded->available}, {"note", embedded->note},
+                           {"rmse", json_number(embedded->available ? embedded->rmse : NAN)},
+                           {"loo_rmse", json_number(embedded->available ? embedded->loo_rmse : NAN)},
                            {"aicc", json_number(embedded->available ? embedded->aicc : NAN)},
                            {"parameters", estimates_json(embedded->estimates)}};
   return j;
@@ -410,6 +416,133 @@ void run(const DiscrepancyCliOptions& o) {
   }
 }
 
+
+// ---- auger discrepancy synth ------------------------------------------------------------------------------------
+
+struct SynthCliOptions {
+  std::string baseline_card;
+  double baseline_flow_at_100_rpm = NAN;
+  std::string effect = "none";
+  double magnitude_sigma = NAN, magnitude = NAN, critical_froude = NAN, noise_sd = NAN;
+  std::string rpm, covariates;
+  int replicates = 0;
+  std::uint64_t seed = 1;
+  double flight_radius_m = 0.06;
+  std::string out;
+  std::string format = "text";
+};
+
+/// "60,80,100" or "60:140:20".
+std::vector<double> parse_speed_list(const std::string& spec) {
+  std::vector<double> out;
+  for (const auto& piece : split(spec, ',')) {
+    const auto parts = split(piece, ':', false);
+    std::vector<double> v;
+    for (const auto& p : parts) {
+      double x = 0;
+      if (!parse_finite_double(p, x))
+        throw InputError("--rpm " + spec, "'" + p + "' is not a number", "write speeds as 60,80,100 or 60:140:20");
+      v.push_back(x);
+    }
+    if (v.size() == 1) {
+      out.push_back(v[0]);
+    } else if (v.size() == 3 && v[2] > 0 && v[1] >= v[0] && (v[1] - v[0]) / v[2] < 1000) {
+      for (double x = v[0]; x <= v[1] + 1e-9 * v[2]; x += v[2]) out.push_back(x);
+    } else {
+      throw InputError("--rpm " + spec, "'" + piece + "' is neither a speed nor START:STOP:STEP", "e.g. --rpm 60:140:20");
+    }
+  }
+  return out;
+}
+
+/// FILE.csv -> FILE.truth.json (any other name: NAME.truth.json).
+fs::path truth_path(const fs::path& csv) {
+  fs::path t = csv;
+  if (t.extension() == ".csv") t.replace_extension();
+  t += ".truth.json";
+  return t;
+}
+
+Json truth_json(const calib::SyntheticTruth& t, const std::string& baseline, const fs::path& csv) {
+  Json params = Json::object();
+  for (const auto& [name, value] : t.parameters) params[name] = json_number(value);
+  return {{"data", csv.filename().string()},
+          {"baseline", baseline},
+          {"baseline_column", "baseline_kg_s"},
+          {"effect", t.effect},
+          {"parameters", params},
+          {"covariate", t.covariate},
+          {"largest_effect_kg_s", json_number(t.largest_effect_kg_s)},
+          {"largest_effect_noise_sd", json_number(t.largest_effect_sigma)},
+          {"noise_sd_kg_s", json_number(t.noise_sd_kg_s)},
+          {"speed_levels_rpm", t.speed_levels_rpm},
+          {"replicates", t.replicates},
+          {"rows", t.rows},
+          {"seed", t.seed}};
+}
+
+void run_synth(const SynthCliOptions& o) {
+  if (o.format != "text" && o.format != "json")
+    throw InputError("--format " + o.format, "unknown format", "use --format text or --format json");
+  if (!o.baseline_card.empty() && !std::isnan(o.baseline_flow_at_100_rpm))
+    throw InputError("auger discrepancy synth", "both --baseline and --baseline-flow given", "pass one of them (or neither: the study conveyor)");
+  if (!std::isnan(o.magnitude) && !std::isnan(o.magnitude_sigma))
+    throw InputError("auger discrepancy synth", "both --magnitude and --magnitude-sigma given", "pass one of them (or neither: random 1-8 noise SD)");
+  calib::SyntheticMeasurementSpec spec;
+  spec.effect = o.effect;
+  spec.magnitude_sigma = o.magnitude_sigma;
+  spec.magnitude = o.magnitude;
+  spec.critical_froude = o.critical_froude;
+  spec.noise_sd_kg_s = o.noise_sd;
+  if (!o.rpm.empty()) spec.speeds_rpm = parse_speed_list(o.rpm);
+  spec.replicates = o.replicates;
+  spec.covariates = split_list(o.covariates);
+  spec.seed = o.seed;
+  spec.settings.flight_radius_m = o.flight_radius_m;
+  calib::BaselineFlow baseline = calib::study_conveyor_baseline_kg_s;
+  std::string baseline_name = "study conveyor 0.93 rho_b A p n (0.80 kg/s at 100 r/min)";
+  std::optional<calib::ReducedModelCard> card;
+  if (!o.baseline_card.empty()) {
+    card = calib::read_reduced_model_card(o.baseline_card);
+    baseline = [&card](double rpm) { return calib::reduced_model_baseline(card->parameters, Eigen::VectorXd::Constant(1, rpm))(0); };
+    baseline_name = "model:" + fs::path(o.baseline_card).filename().string();
+  } else if (!std::isnan(o.baseline_flow_at_100_rpm)) {
+    const double q100 = o.baseline_flow_at_100_rpm;
+    if (!(q100 > 0))
+      throw InputError("--baseline-flow " + fmt(q100), "the baseline flow must be positive", "give the simulated kg/s at 100 r/min, e.g. 0.805");
+    baseline = [q100](double rpm) { return q100 * rpm / 100.0; };
+    baseline_name = "linear " + fmt(q100) + " kg/s at 100 r/min";
+  }
+  const auto synth = calib::synthesise_measurements(baseline, spec);
+  std::vector<std::string> header;
+  for (const auto& c : synth.columns) header.push_back(c.name);
+  io::CsvWriter w(header);
+  for (std::size_t i = 0; i < synth.truth.rows; ++i) {
+    std::vector<double> row;
+    for (const auto& c : synth.columns) row.push_back(c.values[i]);
+    w.row(row);
+  }
+  const fs::path csv = o.out;
+  if (csv.has_parent_path()) io::ensure_writable_directory(csv.parent_path());
+  w.write(csv);
+  const Json truth = truth_json(synth.truth, baseline_name, csv);
+  io::write_json(truth_path(csv), truth);
+  if (o.format == "json") {
+    std::cout << io::to_json_text(truth);
+    return;
+  }
+  const auto& t = synth.truth;
+  std::cout << "Wrote " << csv.string() << " (" << t.rows << " rows: " << t.speed_levels_rpm.size() << " speeds "
+            << fmt(t.speed_levels_rpm.front()) << "-" << fmt(t.speed_levels_rpm.back()) << " r/min x " << t.replicates
+            << " replicates, run order randomised) and " << truth_path(csv).string() << ".\n";
+  std::cout << "Planted: " << t.effect;
+  for (const auto& [name, value] : t.parameters) std::cout << ", " << name << " = " << fmt(value);
+  std::cout << "; largest effect " << fmt(t.largest_effect_kg_s) << " kg/s = " << fmt(t.largest_effect_sigma, 3)
+            << " noise SD (noise " << fmt(t.noise_sd_kg_s) << " kg/s).\n";
+  std::cout << "Analyse: auger discrepancy " << csv.string()
+            << (card ? " --model " + o.baseline_card : std::string(" --baseline-column baseline_kg_s")) << "\n";
+}
+
 const CommandRegistrar reg(50, [](CLI::App& app) {
   auto o = std::make_shared<DiscrepancyCliOptions>();
   CLI::App* cmd = app.add_subcommand(
@@ -420,7 +553,6 @@ const CommandRegistrar reg(50, [](CLI::App& app) {
   cmd->add_option("data", o->data,
                   "measured CSV: rpm, mass_flow_kg_s (replicate rows allowed); optional time_s, hopper_level_m, fill, "
                   "torque_Nm, moisture_percent, std_kg_s; other numeric columns are covariates")
-      ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--baseline-column", o->baseline_column, "column holding the simulation's prediction for each row (kg/s)");
   cmd->add_option("--model", o->model_card, "reduced-model card (TOML): its steady-state prediction is the baseline")->check(CLI::ExistingFile);
@@ -437,7 +569,44 @@ const CommandRegistrar reg(50, [](CLI::App& app) {
   cmd->add_option("--out", o->out, "report directory (summary.md, CSV/JSON tables, PNG charts); created if missing");
   cmd->add_option("--format", o->format, "standard output: text (findings) or json (the whole report)")->capture_default_str();
   cmd->add_flag("--no-charts", o->no_charts, "with --out: tables only, no PNG charts");
-  cmd->callback([o] { run(*o); });
+
+  auto so = std::make_shared<SynthCliOptions>();
+  CLI::App* synth = cmd->add_subcommand(
+      "synth",
+      "Synthetic measured data from a known baseline plus one planted mechanism (or none), with noise and a "
+      "randomised, seeded design: check the method's power on your design before you measure. Writes FILE.csv and "
+      "FILE.truth.json (what was planted)");
+  synth->add_option("--baseline", so->baseline_card, "reduced-model card (TOML) whose steady state is the baseline")->check(CLI::ExistingFile);
+  synth->add_option("--baseline-flow", so->baseline_flow_at_100_rpm,
+                    "linear baseline instead: simulated flow at 100 r/min, kg/s (default: the study conveyor, 0.80 kg/s)");
+  synth->add_option("--effect", so->effect,
+                    "planted mechanism: none, clearance_backflow, intake_saturation, centrifugal_rolloff, bulk_density_drift, "
+                    "moisture_cohesion")
+      ->capture_default_str();
+  synth->add_option("--magnitude-sigma", so->magnitude_sigma,
+                    "largest effect over the measured rows in noise SDs (default: random, uniform 1-8)");
+  synth->add_option("--magnitude", so->magnitude,
+                    "or the strength in the effect's unit: leak kg/s, Q_max kg/s, roll-off slope per unit Fr, drift 1/m "
+                    "(or 1/s), moisture 1/percent");
+  synth->add_option("--critical-froude", so->critical_froude, "roll-off: critical Froude number (default: random inside the measured range)");
+  synth->add_option("--noise-sd", so->noise_sd, "measurement noise SD, kg/s (default: random, 0.4-1.5 % of the mean flow)");
+  synth->add_option("--rpm", so->rpm, "speed levels, 60,80,100 or 60:140:20 (default: random, 5-9 levels within 40-160 r/min)");
+  synth->add_option("--replicates", so->replicates, "rows per speed level (default: random, 2-5)")->check(CLI::NonNegativeNumber);
+  synth->add_option("--seed", so->seed, "random seed (the same seed gives the same data on every platform)")->capture_default_str();
+  synth->add_option("--covariates", so->covariates,
+                    "extra columns: time_s, hopper_level_m, moisture_percent (the planted effect's own column is always written)");
+  synth->add_option("--flight-radius", so->flight_radius_m, "flight radius R in Fr = w^2 R / g, m")->capture_default_str()->check(CLI::PositiveNumber);
+  synth->add_option("--out", so->out, "CSV to write; the truth goes to the same name with .truth.json")->required();
+  synth->add_option("--format", so->format, "standard output: text or json (the truth record)")->capture_default_str();
+  synth->callback([so] { run_synth(*so); });
+
+  cmd->callback([o, synth] {
+    if (synth->parsed()) return;
+    if (o->data.empty())
+      throw InputError("auger discrepancy", "no measured data file given",
+                       "pass DATA.csv (or run `auger discrepancy synth --help` to make synthetic data)");
+    run(*o);
+  });
 });
 
 }  // namespace

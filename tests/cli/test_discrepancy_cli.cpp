@@ -52,23 +52,34 @@ TEST(DiscrepancyCli, FindsAPlantedLeakAndReportsJson) {
   const auto r = run_auger("discrepancy " + csv.string() + " --baseline-column sim_kg_s --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = auger::io::Json::parse(r.out);
-  for (const char* k : {"source", "baseline", "freedom", "n", "speed_levels", "loo_scheme", "threshold", "baseline_fit",
-                        "diagnostics_before", "candidates", "chosen", "gain", "reading", "diagnostics_after", "summary"})
+  // Every key issue 7 lists, then the extras.
+  for (const char* k : {"selected", "candidates", "base", "extended", "gain", "diagnostics", "summary", "source", "baseline",
+                        "freedom", "n", "speed_levels", "loo_scheme", "threshold", "reading"})
     EXPECT_TRUE(j.contains(k)) << k;
+  for (const char* k : {"rmse", "loo_rmse"}) {
+    EXPECT_TRUE(j["base"].contains(k)) << k;
+    EXPECT_TRUE(j["extended"].contains(k)) << k;
+  }
+  ASSERT_TRUE(j["gain"].contains("loo_rmse_reduction_percent"));
+  EXPECT_NEAR(j["gain"]["loo_rmse_reduction_percent"].get<double>(),
+              100 * (1 - j["extended"]["loo_rmse"].get<double>() / j["base"]["loo_rmse"].get<double>()), 1e-9);
+  EXPECT_TRUE(j["diagnostics"].contains("before"));
+  EXPECT_TRUE(j["diagnostics"].contains("after"));
   EXPECT_EQ(j["n"], 27);
   EXPECT_EQ(j["speed_levels"], 9);
-  EXPECT_EQ(j["chosen"], "clearance_backflow");
+  EXPECT_EQ(j["selected"], "clearance_backflow");
+  ASSERT_EQ(j["candidates"].size(), 6u);
   for (const auto& c : j["candidates"]) {
-    for (const char* k : {"name", "k", "rss", "aicc", "delta_aicc", "loo_rmse_kg_s", "f", "p", "chosen"}) EXPECT_TRUE(c.contains(k)) << k;
-    if (c["name"] == "clearance_backflow") {
+    for (const char* k : {"effect", "parameters", "rmse", "loo_rmse", "aicc", "delta_aicc", "p_value"}) EXPECT_TRUE(c.contains(k)) << k;
+    if (c["effect"] == "clearance_backflow") {
       const auto& p = c["parameters"][0];
       EXPECT_EQ(p["name"], "leak_kg_s");
       EXPECT_LE(p["ci95_low"].get<double>(), 0.03);
       EXPECT_GE(p["ci95_high"].get<double>(), 0.03);
     }
   }
-  EXPECT_LT(j["gain"]["loo_rmse_after_kg_s"].get<double>(), j["gain"]["loo_rmse_before_kg_s"].get<double>());
-  EXPECT_EQ(j["diagnostics_before"]["durbin_watson"]["order"], "time_s");
+  EXPECT_LT(j["extended"]["loo_rmse"].get<double>(), j["base"]["loo_rmse"].get<double>());
+  EXPECT_EQ(j["diagnostics"]["before"]["durbin_watson"]["order"], "time_s");
 }
 
 TEST(DiscrepancyCli, WritesTheReportDirectory) {
@@ -152,10 +163,89 @@ TEST(DiscrepancyCli, ModelModeBuildsTheChosenMechanismIntoTheModel) {
   const auto r = run_auger("discrepancy " + csv.string() + " --model " + card + " --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = auger::io::Json::parse(r.out);
-  ASSERT_NE(j["chosen"], "none");
+  ASSERT_NE(j["selected"], "none");
   ASSERT_TRUE(j.contains("model_embedded"));
-  EXPECT_EQ(j["chosen"], "centrifugal_rolloff");
+  EXPECT_EQ(j["selected"], "centrifugal_rolloff");
   EXPECT_TRUE(j["model_embedded"]["available"].get<bool>());
   // Measured: in-model LOO RMSE 0.010 kg/s against 0.058 for the card alone.
-  EXPECT_LT(j["model_embedded"]["loo_rmse_kg_s"].get<double>(), 0.5 * j["baseline_fit"]["loo_rmse_kg_s"].get<double>());
+  EXPECT_LT(j["model_embedded"]["loo_rmse"].get<double>(), 0.5 * j["base"]["loo_rmse"].get<double>());
+}
+
+TEST(DiscrepancyCli, BadInputOfTheIssue) {
+  const auto d = scratch_dir("disc_bad");
+  // A negative flow names its row; a missing (empty) flow cell names its line; a single speed says to measure more.
+  expect_input_error(run_auger("discrepancy " + write_text(d / "neg.csv", "rpm,mass_flow_kg_s,sim\n60,0.5,0.5\n80,-0.6,0.6\n100,0.8,0.8\n").string() +
+                               " --baseline-column sim"),
+                     "row 2");
+  expect_input_error(run_auger("discrepancy " + write_text(d / "gap.csv", "rpm,mass_flow_kg_s,sim\n60,0.5,0.5\n80,,0.6\n100,0.8,0.8\n").string() +
+                               " --baseline-column sim"),
+                     "line 3");
+  expect_input_error(run_auger("discrepancy " + write_text(d / "one.csv", "rpm,mass_flow_kg_s,sim\n100,0.8,0.8\n100,0.79,0.8\n100,0.81,0.8\n").string() +
+                               " --baseline-column sim"),
+                     "one speed");
+  expect_input_error(run_auger("discrepancy --baseline-column sim"), "no measured data");
+}
+
+TEST(DiscrepancyCli, MissingCovariateSkipsTheEffectAndSaysWhy) {
+  const auto d = scratch_dir("disc_skip");
+  const auto csv = write_text(d / "leak.csv", planted_leak_csv());
+  const auto r = run_auger("discrepancy " + csv.string() + " --baseline-column sim_kg_s --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = auger::io::Json::parse(r.out);
+  bool said = false;
+  for (const auto& s : j["summary"])
+    if (s.get<std::string>().find("Skipped moisture_cohesion: needs a moisture_percent column") != std::string::npos) said = true;
+  EXPECT_TRUE(said) << r.out;
+}
+
+TEST(DiscrepancySynthCli, WritesDataAndTruthThatTheAnalysisRecovers) {
+  // A 6-SD leak on a linear 0.805 kg/s baseline: the CSV has the analysis' columns, the truth JSON says what was
+  // planted, and `auger discrepancy` on the file selects it with the planted leak inside its 95 % CI.
+  const auto d = scratch_dir("disc_synth");
+  const auto csv = d / "leak.csv";
+  const auto r = run_auger("discrepancy synth --baseline-flow 0.805 --effect clearance_backflow --magnitude-sigma 6 --noise-sd 0.005 "
+                           "--rpm 60:140:20 --replicates 4 --seed 5 --covariates time_s --out " + csv.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto truth = auger::io::Json::parse(slurp(d / "leak.truth.json"));
+  for (const char* k : {"effect", "parameters", "largest_effect_kg_s", "largest_effect_noise_sd", "noise_sd_kg_s", "speed_levels_rpm",
+                        "replicates", "rows", "seed", "baseline"})
+    EXPECT_TRUE(truth.contains(k)) << k;
+  EXPECT_EQ(truth["effect"], "clearance_backflow");
+  EXPECT_NEAR(truth["parameters"]["leak_kg_s"].get<double>(), 0.03, 1e-12);  // 6 x 0.005
+  EXPECT_EQ(truth["rows"], 20);
+  const auto text = slurp(csv);
+  EXPECT_EQ(text.substr(0, text.find('\n')), "rpm,mass_flow_kg_s,baseline_kg_s,time_s");
+  const auto a = run_auger("discrepancy " + csv.string() + " --baseline-column baseline_kg_s --format json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto j = auger::io::Json::parse(a.out);
+  EXPECT_EQ(j["selected"], "clearance_backflow");
+  for (const auto& c : j["candidates"])
+    if (c["effect"] == "clearance_backflow") {
+      // Within twice the 95 % half-width (about 4 standard errors: a chance failure has probability ~1e-4).
+      const auto& p = c["parameters"][0];
+      const double half = 0.5 * (p["ci95_high"].get<double>() - p["ci95_low"].get<double>());
+      EXPECT_NEAR(p["estimate"].get<double>(), 0.03, 2 * half);
+    }
+}
+
+TEST(DiscrepancySynthCli, ModelCardBaselineAndBadOptions) {
+  const auto d = scratch_dir("disc_synth_card");
+  const auto csv = d / "none.csv";
+  const auto r = run_auger("discrepancy synth --baseline " + card + " --seed 9 --out " + csv.string() + " --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto truth = auger::io::Json::parse(r.out);
+  EXPECT_EQ(truth["effect"], "none");
+  EXPECT_EQ(truth["baseline"], "model:wheat_flour_default.toml");
+  const auto a = run_auger("discrepancy " + csv.string() + " --model " + card + " --format json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_TRUE(auger::io::Json::parse(a.out).contains("selected"));
+  expect_input_error(run_auger("discrepancy synth --effect centrifugal_roloff --out " + (d / "x.csv").string()), "centrifugal_rolloff");
+  expect_input_error(run_auger("discrepancy synth --effect centrifugal_rolloff --rpm 60,100,140 --out " + (d / "x.csv").string()),
+                     "at least 4 speed levels");
+  expect_input_error(run_auger("discrepancy synth --magnitude 0.01 --magnitude-sigma 3 --out " + (d / "x.csv").string()), "both");
+  const auto h = run_auger("discrepancy synth --help");
+  EXPECT_EQ(h.exit_code, 0);
+  for (const char* k : {"--baseline", "--baseline-flow", "--effect", "--magnitude-sigma", "--noise-sd", "--rpm", "--replicates", "--seed",
+                        "--covariates", "--out"})
+    EXPECT_NE(h.out.find(k), std::string::npos) << k;
 }
