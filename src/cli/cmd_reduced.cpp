@@ -418,6 +418,48 @@ void run_fit(const ReducedCliOptions& o) {
     *field = kv.substr(eq + 1);
   }
   if (!o.out_card.empty()) calib::write_reduced_model_card(card, o.out_card);
+  if (!o.chart.empty()) {
+    // DEM points (95 % CI bars where the table has mass_flow_ci_kg_s), fitted and held out apart, and the model
+    // curve for every distinct contact point of the table over the table's speed range.
+    if (!io::chart_renderer_available())
+      throw IoError("charts need gnuplot, which is not installed (fix: apt-get install gnuplot-nox, or drop --chart)");
+    const auto ci = optional_numeric_column(table, "mass_flow_ci_kg_s", n_rows);
+    io::XYChart chart{"Steady mass flow: DEM truth and the calibrated reduced model", "screw speed (r/min)",
+                      "mass flow (kg/s)", {}, {}, false};
+    io::Series fit_points{"DEM runs in the fit (95 % CI)", {}, {}, {}, io::SeriesStyle::ErrorBars};
+    io::Series held_points{"DEM runs held out (95 % CI)", {}, {}, {}, io::SeriesStyle::ErrorBars};
+    std::vector<std::vector<double>> points;
+    for (std::size_t i = 0; i < n_rows; ++i) {
+      io::Series& target = held_out[i] ? held_points : fit_points;
+      target.x.push_back(rpm[i]);
+      target.y.push_back(q[i]);
+      target.y_error.push_back(std::isfinite(ci[i]) ? ci[i] : 0.0);
+      std::vector<double> point;
+      for (const auto& c : contacts) point.push_back(c[i]);
+      if (std::find(points.begin(), points.end(), point) == points.end()) points.push_back(point);
+    }
+    const double lo = *std::min_element(rpm.begin(), rpm.end()), hi = *std::max_element(rpm.begin(), rpm.end());
+    for (const auto& point : points) {
+      std::vector<std::pair<std::string, double>> settings;
+      std::string label = "reduced model";
+      for (std::size_t j = 0; j < contact_names.size(); ++j) {
+        settings.emplace_back(contact_names[j], point[j]);
+        label += (j == 0 ? ": " : ", ") + contact_names[j] + " " + fmt(point[j]);
+      }
+      const auto p = calib::resolve_card_parameters(card, settings);
+      io::Series curve{label, {}, {}, {}, io::SeriesStyle::Lines};
+      for (int k = 0; k <= 40; ++k) {
+        const double n = lo + (hi - lo) * k / 40.0;
+        if (!(n > 0)) continue;
+        curve.x.push_back(n);
+        curve.y.push_back(reduced::predict_steady_mass_flow(p, n));
+      }
+      chart.series.push_back(curve);
+    }
+    chart.series.push_back(fit_points);
+    if (!held_points.x.empty()) chart.series.push_back(held_points);
+    io::render_png(chart, o.chart);
+  }
   io::Json coefs = io::Json::array();
   for (const auto& c : result.coefficients)
     coefs.push_back({{"name", c.name}, {"estimate", c.estimate}, {"std_error", c.std_error}, {"ci", {c.ci_low, c.ci_high}},
@@ -481,6 +523,7 @@ const CommandRegistrar reg(40, [](CLI::App& app) {
     cmd->add_option("--fill-sd", o->fill_sd, "standard deviation of a run's fill (weight)")->check(CLI::PositiveNumber)->capture_default_str();
     cmd->add_option("--hold-out", o->hold_out, "1-based data rows kept out of the fit; their prediction error is reported");
     cmd->add_option("--provenance", o->provenance, "KEY=VALUE recorded in the card (code_version, code_commit, dem_cases, date, source)");
+    cmd->add_option("--chart", o->chart, "draw mass flow vs speed to this PNG: DEM points with CIs, model curve per contact point");
     cmd->add_option("--format", o->output.format, "report format")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
     cmd->callback([o] { run_fit(*o); });
   }

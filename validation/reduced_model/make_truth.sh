@@ -129,5 +129,5 @@ FIT_AUGER=$(readlink -f "${FIT_AUGER:-$AUGER}")  # the executable that fits (may
   --observe flow,fill --flow-sd 0.005 --fill-sd 0.01 ${hold:+--hold-out $hold} \
   --provenance "code_commit=$commit" --provenance "code_version=$version" \
   --provenance "dem_cases=${hashes%, }" --provenance "date=$(date -u +%F)" \
-  --format json | tee "$WORK/fit.json"
+  --chart "${CARD%.toml}_mass_flow.png" --format json | tee "$WORK/fit.json"
 log "card $CARD written"
