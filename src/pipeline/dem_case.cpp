@@ -733,12 +733,18 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
         flow.y.push_back(row.mass_flow_kg_s);
         flow.y_error.push_back(row.mass_flow_ci_kg_s);
       }
-      std::vector<std::size_t> order(out.rows.size());
-      for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-      std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return out.rows[a].rpm < out.rows[b].rpm; });
-      for (std::size_t k : order) {
-        bound.x.push_back(out.rows[k].rpm);
-        bound.y.push_back(out.rows[k].plug_flow_bound_kg_s);
+      // The bound is proportional to the speed: drawn a little beyond the speeds run, so that the outermost
+      // points and their error bars lie inside the frame.
+      double lo = out.rows.front().rpm, hi = lo;
+      for (const auto& row : out.rows) {
+        lo = std::min(lo, row.rpm);
+        hi = std::max(hi, row.rpm);
+      }
+      const double pad = 0.08 * std::max(hi - lo, 0.2 * hi);
+      const double bound_per_rpm = out.rows.front().plug_flow_bound_kg_s / out.rows.front().rpm;
+      for (double x : {std::max(0.0, lo - pad), hi + pad}) {
+        bound.x.push_back(x);
+        bound.y.push_back(bound_per_rpm * x);
       }
       chart.series = {flow, bound};
       io::render_png(chart, options.out_dir / "mass_flow_vs_speed.png");
