@@ -1,17 +1,43 @@
 // `auger campaign run`: a live calibration campaign (the reference study's method with model evaluations).
+#include <atomic>
+#include <cstdlib>
 #include <iostream>
+#include <unistd.h>
 #include <memory>
 #include <sstream>
 #include <thread>
 
 #include "auger/io/json.hpp"
 #include "auger/pipeline/campaign.hpp"
+#include "auger/pipeline/mpi_executor.hpp"
 #include "auger/pipeline/stats_report.hpp"
 #include "command.hpp"
 
 namespace auger::cli {
 
 namespace {
+
+/// Test hook (see AUGER_FAULT_EXIT_RANK below): exits the process abruptly at a chosen evaluation, as a crashed
+/// rank would.
+class ExitingEvaluator : public pipeline::Evaluator {
+ public:
+  ExitingEvaluator(pipeline::Evaluator& inner, long after) : inner_(inner), after_(after) {}
+  std::string backend() const override { return inner_.backend(); }
+  std::string version() const override { return inner_.version(); }
+  bool thread_safe() const override { return inner_.thread_safe(); }
+  pipeline::EvaluationResult evaluate(const pipeline::EvaluationInput& input) override {
+    if (calls_++ >= after_) {
+      std::cerr << "auger: fault injection: exiting at evaluation " << calls_ << " (AUGER_FAULT_EXIT_RANK)" << std::endl;
+      std::_Exit(9);
+    }
+    return inner_.evaluate(input);
+  }
+
+ private:
+  pipeline::Evaluator& inner_;
+  long after_;
+  std::atomic<long> calls_{0};
+};
 
 struct CampaignCliOptions {
   std::string card;
@@ -36,16 +62,46 @@ const CommandRegistrar reg(12, [](CLI::App& app) {
   cmd->add_flag("--no-charts", o->no_charts, "write tables only, no PNG charts");
   cmd->add_option("--format", o->output.format, "what is printed on standard output at the end")
       ->check(CLI::IsMember({"text", "json"}))->capture_default_str();
+  cmd->footer("Under mpirun (e.g. `mpirun -np 4 auger campaign run CARD --out DIR`) the design points of every stage are "
+              "spread over the ranks (point i on rank i mod size), the results gathered on every rank, and rank 0 writes "
+              "the report: the same tables as a local run. A job that lost a rank is resumed by starting it again (finished "
+              "runs are in the cache; the progress lines list the points still missing).");
   cmd->callback([o] {
     pipeline::CampaignOptions opt;
     const std::filesystem::path card_path = o->card.empty() ? pipeline::builtin_campaign_card() : std::filesystem::path(o->card);
     const auto card = pipeline::load_campaign_card(card_path);
+    std::unique_ptr<pipeline::MpiSession> mpi;
+    if (pipeline::launched_under_mpi()) mpi = std::make_unique<pipeline::MpiSession>();
+    const int rank = mpi ? mpi->rank() : 0;
+    std::filesystem::path scratch;
     opt.out_dir = o->out;
-    opt.cache_dir = o->cache;
+    opt.cache_dir = o->cache.empty() ? std::filesystem::path(o->out) / "cache" : std::filesystem::path(o->cache);
+    if (rank > 0) {  // other ranks analyse too (they need the next design) but write their report copy to scratch
+      scratch = std::filesystem::temp_directory_path() / ("auger-campaign-rank" + std::to_string(rank) + "-" + std::to_string(::getpid()));
+      opt.out_dir = scratch;
+    }
     opt.jobs = o->jobs;
-    opt.charts = !o->no_charts;
-    opt.progress = [](const std::string& s) { progress(s); };
-    const auto r = pipeline::run_campaign(card, opt);
+    opt.charts = !o->no_charts && rank == 0;
+    opt.distribution = mpi.get();
+    const std::string prefix = mpi ? "[rank " + std::to_string(rank) + "/" + std::to_string(mpi->size()) + "] " : "";
+    opt.progress = [prefix](const std::string& s) { progress(prefix + s); };
+    auto evaluator = pipeline::make_evaluator(card);
+    std::unique_ptr<pipeline::Evaluator> killer;
+    // Fault injection for the resume test: AUGER_FAULT_EXIT_RANK=R AUGER_FAULT_EXIT_AFTER=N makes rank R exit
+    // (status 9, no clean-up) when it starts its (N+1)-th evaluation.
+    if (const char* fr = std::getenv("AUGER_FAULT_EXIT_RANK"); fr && std::atoi(fr) == rank) {
+      const char* fa = std::getenv("AUGER_FAULT_EXIT_AFTER");
+      killer = std::make_unique<ExitingEvaluator>(*evaluator, fa ? std::atol(fa) : 0);
+    }
+    pipeline::CampaignOutcome r;
+    try {
+      r = pipeline::run_campaign(card, killer ? *killer : *evaluator, opt);
+    } catch (...) {
+      if (!scratch.empty()) std::filesystem::remove_all(scratch);
+      throw;
+    }
+    if (!scratch.empty()) std::filesystem::remove_all(scratch);
+    if (rank > 0) return;
     io::Json j;
     j["report"] = (std::filesystem::path(o->out) / "summary.md").string();
     j["selected"] = r.selected;

@@ -168,11 +168,33 @@ std::vector<std::string> reduced_parameter_names() {
           "intake_saturation_max_kg_s",  "roll_off_critical_froude",   "roll_off_strength",       "aeration_coefficient"};
 }
 
+namespace {
+/// The campaign's factor names for the DEM contact parameters → the run-record column names a calibrated reduced
+/// card's [[contact]] inputs use.
+const std::pair<const char*, const char*> contact_aliases[] = {
+    {"pp_restitution", "restitution_pp"},       {"pp_static_friction", "friction_pp"},  {"pp_rolling_friction", "rolling_friction_pp"},
+    {"pw_restitution", "restitution_pw"},       {"pw_static_friction", "friction_pw"},  {"pw_rolling_friction", "rolling_friction_pw"},
+    {"jkr_surface_energy", "surface_energy_pp_j_m2"}, {"particle_density_kg_m3", "particle_density_kg_m3"}};
+
+/// The card's contact input a parameter name addresses ("" when none).
+std::string contact_of(const calib::ReducedModelCard& card, const std::string& name) {
+  std::string target = name;
+  for (const auto& [alias, column] : contact_aliases)
+    if (name == alias) target = column;
+  for (const auto& c : card.contacts)
+    if (c.name == target) return target;
+  return {};
+}
+}  // namespace
+
 ReducedEvaluator::ReducedEvaluator(calib::ReducedModelCard card, std::string card_text, std::vector<std::string> parameter_names,
                                    Closure closure, std::string closure_id, std::vector<std::string> closure_inputs)
     : card_(std::move(card)), closure_(std::move(closure)), closure_inputs_(std::move(closure_inputs)) {
   auto accepted = reduced_parameter_names();
   accepted.insert(accepted.end(), closure_inputs_.begin(), closure_inputs_.end());
+  for (const auto& c : card_.contacts) accepted.push_back(c.name);  // the card's contact inputs (run-record names)
+  for (const auto& [alias, column] : contact_aliases)
+    if (!contact_of(card_, alias).empty()) accepted.push_back(alias);
   check_names("reduced evaluator (card '" + card_.name + "')", parameter_names, accepted,
               "vary the reduced model's own parameters, or use a reduced card whose closures take the contact parameters as inputs");
   reduced::validate(card_.parameters);
@@ -189,8 +211,13 @@ ReducedEvaluator ReducedEvaluator::from_card_file(const fs::path& card, std::vec
 }
 
 reduced::ReducedModelParameters ReducedEvaluator::parameters_for(const EvaluationInput& input) const {
-  reduced::ReducedModelParameters p = card_.parameters;
+  // contact inputs through the card's closures (theta = theta_ref + c (x - x_ref) / x_scale), then direct names
+  std::vector<std::pair<std::string, double>> contacts;
+  for (const auto& [name, value] : input.parameters)
+    if (const auto c = contact_of(card_, name); !c.empty()) contacts.emplace_back(c, value);
+  reduced::ReducedModelParameters p = contacts.empty() ? card_.parameters : calib::resolve_card_parameters(card_, contacts);
   for (const auto& [name, value] : input.parameters) {
+    if (!contact_of(card_, name).empty()) continue;
     if (double* f = reduced_field(p, name)) {
       *f = value;
       // a value for an option's parameter switches the option on

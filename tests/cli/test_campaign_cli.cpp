@@ -48,13 +48,38 @@ TEST(CampaignCli, DemoCardRunsAndSecondRunIsCached) {
   EXPECT_EQ(j2.at("optimum"), j.at("optimum"));
 }
 
-TEST(CampaignCli, DemBackendIsRefusedWithAFix) {
+TEST(CampaignCli, DemFactorWithoutAModelInputIsRefusedWithTheAcceptedNames) {
   const auto dir = auger::test::scratch_dir("campaign_dem");
-  const auto r = run_auger("campaign run " + std::string(AUGER_SOURCE_DIR) + "/models/campaigns/wheat_flour_reference.toml --out " +
-                           (dir / "r").string());
+  const auto card = auger::test::write_text(
+      dir / "dem.toml", "[campaign]\ntitle = 'x'\nbackend = 'dem'\n[target]\n[dem]\ncase = '" + std::string(AUGER_SOURCE_DIR) +
+                            "/models/cases/tiny_periodic.toml'\n[[factor]]\nname = 'pp_static_friction'\nlow = 0.2\nhigh = 0.4\n"
+                            "[[factor]]\nname = 'particle_shear_modulus_pa'\nlow = 1e6\nhigh = 2e6\n");
+  const auto r = run_auger("campaign run " + card.string() + " --out " + (dir / "r").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("backend"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("analytic"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("particle_shear_modulus_pa"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("pw_static_friction"), std::string::npos) << r.err;  // the accepted names are listed
+}
+
+TEST(CampaignCli, MissingCaseFileIsAnInputError) {
+  const auto dir = auger::test::scratch_dir("campaign_nocase");
+  const auto card = auger::test::write_text(
+      dir / "dem.toml", "[campaign]\ntitle = 'x'\nbackend = 'dem'\n[target]\n[dem]\ncase = 'no_such_case.toml'\n[[factor]]\n"
+                        "name = 'pp_static_friction'\nlow = 0.2\nhigh = 0.4\n[[factor]]\nname = 'pw_static_friction'\nlow = 0.2\nhigh = 0.4\n");
+  const auto r = run_auger("campaign run " + card.string() + " --out " + (dir / "r").string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no_such_case.toml"), std::string::npos) << r.err;
+}
+
+TEST(CampaignCli, ReducedDemoCardRunsToTheTarget) {
+  const auto dir = auger::test::scratch_dir("campaign_reduced");
+  const auto r = run_auger("campaign run " + std::string(AUGER_SOURCE_DIR) + "/models/campaigns/reduced_demo.toml --no-charts --format json --out " +
+                           (dir / "r").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  // the reduced model is deterministic: the verification run is the model at the optimum, which the quadratic
+  // surface put at the target up to its fit error (a fraction of a per cent over a path step's box)
+  EXPECT_LT(std::abs(j.at("verification_error_percent").get<double>()), 1.0) << r.out;
+  EXPECT_EQ(j.at("failed_points").get<int>(), 0);
 }
 
 TEST(CampaignCli, UnknownKeyIsAnInputError) {

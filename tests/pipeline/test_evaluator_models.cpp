@@ -246,3 +246,25 @@ TEST(ReducedCampaign, UnreachableTargetReportsTheClosestPoint) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(ReducedEvaluator, CalibratedCardTakesTheStudyFactorsAsContactInputs) {
+  const auto card_path = models / "reduced" / "coarse_spheres_dem.toml";
+  auto ev = ReducedEvaluator::from_card_file(card_path, {"pp_static_friction", "pw_static_friction"});
+  const auto card = auger::calib::read_reduced_model_card(card_path);
+  EvaluationInput in;
+  in.speed_rpm = 100;
+  in.parameters = {{"pp_static_friction", 0.6}, {"pw_static_friction", 0.3}};
+  // the same as the card's own resolution with its run-record names (independent path through calib)
+  const auto expected = auger::calib::resolve_card_parameters(card, {{"friction_pp", 0.6}, {"friction_pw", 0.3}});
+  const auto got = ev.parameters_for(in);
+  EXPECT_DOUBLE_EQ(got.volumetric_efficiency, expected.volumetric_efficiency);
+  EXPECT_DOUBLE_EQ(got.max_fill, expected.max_fill);
+  EXPECT_DOUBLE_EQ(got.backflow_coefficient, expected.backflow_coefficient);
+  EXPECT_TRUE(ev.evaluate(in).ok());
+  // a contact parameter the card has no input for is refused
+  EXPECT_THROW((void)ReducedEvaluator::from_card_file(card_path, {"pp_restitution"}), auger::InputError);
+}
+
+}  // namespace
