@@ -1,4 +1,5 @@
-// The main job end to end on the built-in wheat-flour study.
+// The main job: `auger study --quick` end to end (tiny DEM cases), and the re-analysis of the study's printed
+// tables (`--reanalysis-only`, also section 5 of the full job).
 #include <gtest/gtest.h>
 
 #include "auger/io/json.hpp"
@@ -8,7 +9,7 @@ using namespace auger::test;
 
 TEST(StudyCli, WritesTheReportAndReproducesTheStudyConclusions) {
   const auto d = scratch_dir("study");
-  const auto r = run_auger("study --out " + (d / "report").string());
+  const auto r = run_auger("study --reanalysis-only --out " + (d / "report").string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"summary.md", "study.json", "screening_effects.csv", "screening.json", "screening_pareto.png",
                         "steepest_ascent.csv", "rsm_full_fit.json", "rsm_reduced_fit.json", "anova_full.csv",
@@ -32,7 +33,7 @@ TEST(StudyCli, UnknownCardKeyIsAnInputErrorWithSuggestion) {
   const auto pos = card.find("target_mass_flow_kg_s");
   card.replace(pos, std::string("target_mass_flow_kg_s").size(), "target_mass_flow_kg");
   write_text(d / "study.toml", card);
-  const auto r = run_auger("study " + (d / "study.toml").string() + " --out " + (d / "out").string());
+  const auto r = run_auger("study " + (d / "study.toml").string() + " --reanalysis-only --out " + (d / "out").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("did you mean 'target_mass_flow_kg_s'"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(d / "out" / "summary.md"));
@@ -44,7 +45,33 @@ TEST(StudyCli, DataPathMayNotLeaveTheCardDirectory) {
   const auto pos = card.find("\"plackett_burman.csv\"");
   card.replace(pos, std::string("\"plackett_burman.csv\"").size(), "\"../../etc/passwd\"");
   write_text(d / "study.toml", card);
-  const auto r = run_auger("study " + (d / "study.toml").string() + " --out " + (d / "out").string());
+  const auto r = run_auger("study " + (d / "study.toml").string() + " --reanalysis-only --out " + (d / "out").string());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("leaves the card's directory"), std::string::npos) << r.err;
+}
+
+TEST(StudyCli, QuickJobWritesTheSummaryTheIssueAsksFor) {
+  const auto d = scratch_dir("study_quick");
+  const auto r = run_auger("study --quick --no-charts --vtk-every 0 --format json --out " + (d / "report").string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = auger::io::Json::parse(slurp(d / "report" / "summary.json"));
+  EXPECT_DOUBLE_EQ(j.at("measured_kg_s").get<double>(), 0.805);
+  EXPECT_GE(j.at("optimum").size(), 2u);
+  const auto& v = j.at("verification");
+  // the verification figure is the DEM run's own: error = (Q_dem − 0.805) / 0.805
+  const double q = v.at("dem_kg_s").get<double>();
+  EXPECT_GT(q, 0.0);
+  EXPECT_NEAR(v.at("relative_error").get<double>(), (q - 0.805) / 0.805, 1e-12);
+  EXPECT_GT(v.at("ci95_kg_s").get<double>(), 0.0);
+  ASSERT_EQ(j.at("sweep").size(), 2u);  // quick: DEM at 100 and 140 r/min
+  for (const auto& p : j.at("sweep")) {
+    EXPECT_TRUE(p.contains("rpm"));
+    EXPECT_TRUE(p.contains("dem_kg_s"));
+    EXPECT_TRUE(p.contains("reduced_kg_s"));
+  }
+  EXPECT_GT(j.at("wall_s").get<double>(), 0.0);
+  for (const char* f : {"summary.md", "bulk_density.json", "speed_sweep.csv", "campaign/campaign.json", "reference_study/summary.md",
+                        "verification/run.json"})
+    EXPECT_TRUE(std::filesystem::exists(d / "report" / f)) << f;
+  EXPECT_NE(r.err.find("study: bulk density"), std::string::npos);  // progress on stderr
 }
