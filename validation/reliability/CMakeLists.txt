@@ -2,7 +2,7 @@
 # ThreadSanitizer target of .ci/tsan-dem), and kill-and-resume of `auger dem run` (SIGKILL at seeded moments).
 auger_add_test(reliability_test_threaded_screw SOURCES test_threaded_screw.cpp DEPS auger::dem LABELS validation)
 # Runs the auger executable (fork + exec + SIGKILL); about 20 runs of the tiny periodic case. Label slow until
-# `auger dem run --checkpoint-every/--resume` has landed and the test has run once (docs/reliability.md).
+# the unwritable --out check passes (src/pipeline/dem_case.cpp creates the directory unchecked; docs/reliability.md).
 auger_add_test(reliability_test_kill_resume SOURCES test_kill_resume.cpp DEPS auger::io nlohmann_json::nlohmann_json
                LABELS slow TIMEOUT 1200)
 add_dependencies(reliability_test_kill_resume auger)
