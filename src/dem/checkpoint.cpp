@@ -5,6 +5,7 @@
 //   u64 pair count | per pair: u32 lower id, u32 higher id, 6 f64 (ξ, M_k, oriented from the lower id), u32 touching, f64 a
 //   per particle: wall_slots × (u32 key, 6 f64, u32 touching, f64 a)
 //   u64 FNV-1a hash of everything before it.
+#include <cmath>
 #include <algorithm>
 #include <cstring>
 #include <filesystem>
@@ -188,6 +189,16 @@ void Simulation::read_checkpoint(const std::string& path) {
   const double removed_mass = r.get<double>();
   const auto removed_count = r.get<std::uint64_t>();
   const auto n = static_cast<std::size_t>(r.get<std::uint64_t>());
+  // Values come from the file too: a checksum only proves the bytes are the ones written, not that a sane run
+  // wrote them (fuzz_checkpoint found NaN positions, zero radii and a zero time step accepted).
+  const auto damaged = [&path](const std::string& what) {
+    return IoError("checkpoint '" + path + "' holds " + what + "; the file is damaged or was not written by a "
+                   "healthy run (fix: restart from an earlier checkpoint or from the start)");
+  };
+  if (!std::isfinite(time) || time < 0.0) throw damaged("the time " + std::to_string(time) + " s");
+  if (!std::isfinite(dt) || !(dt > 0.0)) throw damaged("the time step " + std::to_string(dt) + " s");
+  if (!std::isfinite(removed_mass) || removed_mass < 0.0)
+    throw damaged("a removed mass of " + std::to_string(removed_mass) + " kg");
   // Counts come from the file: bound them by the bytes left before reserving (a damaged count asked for exabytes
   // and threw std::length_error / bad_alloc instead of an IoError). A particle record is 18 f64 + 2 x 32 bit.
   constexpr std::size_t particle_record_bytes = 18 * sizeof(double) + 2 * sizeof(std::uint32_t);
@@ -202,6 +213,17 @@ void Simulation::read_checkpoint(const std::string& path) {
     const double radius = r.get<double>(), mass = r.get<double>(), inertia = r.get<double>();
     const auto material = r.get<std::int32_t>();
     const auto id = r.get<std::uint32_t>();
+    const auto finite = [](const Vec3& a) { return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z); };
+    // |x| beyond 1e6 m cannot be a particle of a conveyor and overflows the cell index of the neighbour list.
+    const bool position_ok = finite(x) && std::abs(x.x) < 1e6 && std::abs(x.y) < 1e6 && std::abs(x.z) < 1e6;
+    if (!position_ok || !finite(v) || !finite(w) || !finite(f) || !finite(t))
+      throw damaged("a non-finite or absurd position, velocity or force for particle " + std::to_string(id));
+    if (!(radius > 0.0) || !std::isfinite(radius) || !(mass > 0.0) || !std::isfinite(mass) || !(inertia > 0.0) ||
+        !std::isfinite(inertia))
+      throw damaged("particle " + std::to_string(id) + " with radius " + std::to_string(radius) + " m, mass " +
+                    std::to_string(mass) + " kg, inertia " + std::to_string(inertia) + " kg m^2 (each must be > 0)");
+    if (id >= next_id) throw damaged("particle id " + std::to_string(id) + " at or above the next free id " +
+                                     std::to_string(next_id));
     if (material < 0 || material >= static_cast<std::int32_t>(materials_.size())) {
       throw InputError("checkpoint '" + path + "'", "particle " + std::to_string(id) + " uses material " +
                                                         std::to_string(material) + ", but the case defines " +
@@ -249,7 +271,14 @@ void Simulation::read_checkpoint(const std::string& path) {
   list_ = NeighborList{};
   pending_histories_ = std::move(histories);
   prepare();
-  if (settings_.time_step_s == 0.0 && dt != dt_) dt_ = dt;  // keep the run's step exactly
+  if (settings_.time_step_s == 0.0 && dt != dt_) {
+    // The automatic step of these particles is dt_; a stored step above it was not written by this case.
+    if (dt > dt_ * 1.01) {
+      throw IoError("checkpoint '" + path + "' holds the time step " + std::to_string(dt) + " s, above the stable " +
+                    std::to_string(dt_) + " s of its particles (fix: restart with the case that wrote it)");
+    }
+    dt_ = dt;  // keep the run's step exactly
+  }
   wall_slot_key_ = std::move(keys);
   wall_slot_history_ = std::move(slots);
   rebuilds_ = static_cast<std::size_t>(rebuilds);

@@ -45,9 +45,10 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
   }
   const std::size_t cell_count = static_cast<std::size_t>(cells[0]) * cells[1] * cells[2];
   auto cell_coordinate = [&](const Vec3& p, int axis) {
+    // Clamp in floating point before the cast: a far-away (or non-finite) position must not overflow int.
     const double s = (p[axis] - box.lo[axis]) / length[axis] * cells[axis];
-    int c = static_cast<int>(std::floor(s));
-    return std::clamp(c, 0, cells[axis] - 1);
+    if (!(s >= 0.0)) return 0;  // also NaN
+    return static_cast<int>(std::min(std::floor(s), static_cast<double>(cells[axis] - 1)));
   };
   std::vector<std::uint32_t> cell_of(n);
   cell_start_.assign(cell_count + 1, 0);

@@ -598,9 +598,16 @@ void Simulation::step() {
     finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
   }
   if (!finite) {
-    throw NumericalError("DEM step at t = " + format_value(time_) +
-                         " s produced a non-finite position or velocity; reduce the time step (now " +
-                         format_value(dt_) + " s) or check the material stiffness and particle overlaps");
+    // Rare path: name the first particle that blew up (serial scan) and the step.
+    std::size_t bad = 0;
+    while (bad < n_after && std::isfinite(x[bad].x + x[bad].y + x[bad].z + v[bad].x + v[bad].y + v[bad].z)) ++bad;
+    const std::string who = bad < n_after ? "particle " + std::to_string(particles_.id[bad]) : "a particle";
+    throw NumericalError("DEM step " + std::to_string(static_cast<long long>(std::llround(time_ / dt_))) + " at t = " +
+                         format_value(time_) + " s: " + who +
+                         " got a non-finite position or velocity. Likely cause: a time step too large for the "
+                         "contact stiffness (now " + format_value(dt_) + " s; lower rayleigh_fraction or time_step_s) "
+                         "or particles created deeply overlapping; the last checkpoint written before this time is "
+                         "still good");
   }
 }
 

@@ -530,7 +530,6 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
   control.stop_after_checkpoints = options.stop_after_checkpoints;
   std::filesystem::path staging;
   if (files) {
-    std::filesystem::create_directories(options.out_dir);
     io::ensure_writable_directory(options.out_dir);
     staging = options.out_dir / (".staging-" + std::to_string(::getpid()));
     std::filesystem::remove_all(staging);
@@ -645,7 +644,6 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
   const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   const int threads_per_run = std::max(1, cores / out.jobs);
   if (!options.out_dir.empty()) {
-    std::filesystem::create_directories(options.out_dir);
     io::ensure_writable_directory(options.out_dir);
   }
   std::vector<DemRunOutcome> outcomes(rpms.size());
