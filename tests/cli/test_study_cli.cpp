@@ -70,6 +70,15 @@ TEST(StudyCli, QuickJobWritesTheSummaryTheIssueAsksFor) {
     EXPECT_TRUE(p.contains("reduced_kg_s"));
   }
   EXPECT_GT(j.at("wall_s").get<double>(), 0.0);
+  // issue 7's study hook: the reduced model judged against the DEM runs (judged, or the reason why not)
+  ASSERT_TRUE(j.contains("discrepancy"));
+  const auto& dj = j.at("discrepancy");
+  if (dj.at("judged").get<bool>()) {
+    EXPECT_TRUE(dj.contains("selected"));
+    EXPECT_TRUE(dj.at("gain").contains("loo_rmse_reduction_percent"));
+  } else {
+    EXPECT_FALSE(dj.at("reason").get<std::string>().empty());
+  }
   for (const char* f : {"summary.md", "bulk_density.json", "speed_sweep.csv", "campaign/campaign.json", "reference_study/summary.md",
                         "verification/run.json"})
     EXPECT_TRUE(std::filesystem::exists(d / "report" / f)) << f;
