@@ -52,8 +52,10 @@ TEST(BulkDensity, SettledMonodispersePackingIsARandomPacking) {
   EXPECT_LT(r.inside, r.poured);
 }
 
+// A 16 mm cup (R/r = 8): in a 12 mm cup (about 50 spheres) f(rho_p) jumps by several percent between neighbouring
+// densities, so a change of round-off in the engine moved the search off its 1 % tolerance.
 TEST(BulkDensity, SearchConvergesToTheTargetAndMatchesTheRigidSphereEstimate) {
-  const BulkDensityCase c = small_cup(0.012, 0.012);
+  const BulkDensityCase c = small_cup(0.016, 0.016);
   DensitySearchOptions o;
   o.target_bulk_density_kg_m3 = 500.13;
   o.relative_tolerance = 0.01;
