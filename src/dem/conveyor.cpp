@@ -125,6 +125,11 @@ class StateReader {
     std::string got;
     if (!(in_ >> got) || got != name) fail("expected field '" + std::string(name) + "', found '" + got + "'");
   }
+  /// The next field must be `name`; returns its value.
+  double real(const char* name) {
+    expect(name);
+    return real();
+  }
   double real() {
     std::string t;
     in_ >> t;
@@ -720,50 +725,34 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
                        "resume with the case card (and --set options) that wrote it");
     }
     constexpr std::size_t big = std::size_t{1} << 32;
-    r.expect("time");
-    const double time = r.real();
+    const double time = r.real("time");
     r.expect("steps");
     result.steps = r.count(std::numeric_limits<std::size_t>::max() / 2);
-    r.expect("t0");
-    t0 = r.real();
-    r.expect("time_step");
-    result.time_step_s = r.real();
-    r.expect("achieved_fill_level");
-    result.achieved_fill_level = r.real();
-    r.expect("window_start");
-    window_start = r.real();
-    r.expect("window_flow");
-    window_flow = r.real();
-    r.expect("window_torque");
-    window_torque = r.real();
-    r.expect("window_time");
-    window_time = r.real();
-    r.expect("next_window");
-    next_window = r.real();
-    r.expect("next_output");
-    next_output = r.real();
-    r.expect("next_feed");
-    next_feed = r.real();
+    t0 = r.real("t0");
+    result.time_step_s = r.real("time_step");
+    result.achieved_fill_level = r.real("achieved_fill_level");
+    window_start = r.real("window_start");
+    window_flow = r.real("window_flow");
+    window_torque = r.real("window_torque");
+    window_time = r.real("window_time");
+    next_window = r.real("next_window");
+    next_output = r.real("next_output");
+    next_feed = r.real("next_feed");
     r.expect("output_index");
     output_index = r.count(big);
-    r.expect("last_output_time");
-    last_output_time = r.real();
+    last_output_time = r.real("last_output_time");
     r.expect("rebuild_pending");
     rebuild_pending = r.integer() != 0;
-    r.expect("residence_sum");
-    result.residence_time_mean_s = r.real();
-    r.expect("residence_sum2");
-    result.residence_time_sd_s = r.real();
+    result.residence_time_mean_s = r.real("residence_sum");
+    result.residence_time_sd_s = r.real("residence_sum2");
     r.expect("residence_count");
     result.residence_count = r.integer();
     r.expect("ledger_inserted_count");
     const std::int64_t ic = r.integer();
     r.expect("ledger_discharged_count");
     const std::int64_t dc = r.integer();
-    r.expect("ledger_inserted_mass");
-    const double im = r.real();
-    r.expect("ledger_discharged_mass");
-    const double dm = r.real();
+    const double im = r.real("ledger_inserted_mass");
+    const double dm = r.real("ledger_discharged_mass");
     r.expect("ledger_checks");
     const std::size_t checks = r.count(big);
     result.ledger.restore(ic, dc, im, dm, checks);
@@ -807,14 +796,10 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       cs.forward_count = r.integer();
       r.expect("sensor_counts_back");
       cs.backward_count = r.integer();
-      r.expect("sensor_mass");
-      cs.forward_mass = r.real();
-      r.expect("sensor_mass_back");
-      cs.backward_mass = r.real();
-      r.expect("sensor_window");
-      cs.window_forward = r.real();
-      r.expect("sensor_window_back");
-      cs.window_backward = r.real();
+      cs.forward_mass = r.real("sensor_mass");
+      cs.backward_mass = r.real("sensor_mass_back");
+      cs.window_forward = r.real("sensor_window");
+      cs.window_backward = r.real("sensor_window_back");
       counter->restore(cs);
     }
     r.expect("samples");
