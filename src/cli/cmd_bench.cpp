@@ -18,6 +18,7 @@ namespace {
 struct BenchPackedBedOptions {
   std::size_t particles = 20480;
   std::string model = "hertz";
+  std::string tangential = "mindlin";
   int threads = 1;
   std::size_t steps = 2000;
   std::size_t relax_steps = 1000;
@@ -51,6 +52,8 @@ void run_packed_bed(const BenchPackedBedOptions& o) {
   dem::PackedBedBenchmarkOptions b;
   b.spec.particles = o.particles;
   b.spec.model = o.model == "jkr" ? dem::PackedBedModel::jkr : dem::PackedBedModel::hertz;
+  b.spec.tangential =
+      o.tangential == "mindlin_deresiewicz" ? dem::TangentialLaw::mindlin_deresiewicz : dem::TangentialLaw::mindlin;
   b.spec.seed = o.seed;
   const dem::PackedBedLattice lattice = dem::packed_bed_lattice(o.particles);  // InputError for a bad count
   b.threads = o.threads;
@@ -60,7 +63,10 @@ void run_packed_bed(const BenchPackedBedOptions& o) {
   if (!o.no_cache) {
     const std::filesystem::path dir = o.cache_dir.empty() ? default_cache_dir() : std::filesystem::path(o.cache_dir);
     b.cache_file = (dir / ("settled_" + std::to_string(lattice.nx) + "x" + std::to_string(lattice.ny) + "x" +
-                           std::to_string(lattice.nz) + "_seed" + std::to_string(o.seed) + ".ckpt"))
+                           std::to_string(lattice.nz) + "_seed" + std::to_string(o.seed) +
+                           // The bed settles with the timed tangential slot (its springs are loads in N for
+                           // mindlin_deresiewicz, displacements in m for mindlin): one cache per slot.
+                           (o.tangential == "mindlin" ? "" : "_" + o.tangential) + ".ckpt"))
                        .string();
   }
   b.lammps_data_file = o.lammps_data;
@@ -69,6 +75,7 @@ void run_packed_bed(const BenchPackedBedOptions& o) {
 
   io::Json j{{"benchmark", "packed-bed"},
              {"model", o.model},
+             {"tangential", o.tangential},
              {"particles", r.particles},
              {"lattice", {lattice.nx, lattice.ny, lattice.nz}},
              {"steps", r.steps},
@@ -91,7 +98,7 @@ void run_packed_bed(const BenchPackedBedOptions& o) {
              {"lammps_data_file", o.lammps_data}};
   std::ostringstream t;
   t << "packed bed " << lattice.nx << "x" << lattice.ny << "x" << lattice.nz << " = " << r.particles << " spheres, "
-    << o.model << ", " << r.threads << " thread(s)\n"
+    << o.model << " + " << o.tangential << ", " << r.threads << " thread(s)\n"
     << "timed            " << r.steps << " steps in " << fmt(r.wall_s) << " s = " << fmt(r.particle_steps_per_s)
     << " particle-steps/s (" << fmt(r.particle_steps_per_cpu_s) << " per processor second)\n"
     << "contacts         " << fmt(r.contacts_per_particle) << " per particle (neighbour pairs "
@@ -115,6 +122,10 @@ const CommandRegistrar reg(80, [](CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--model", o->model, "normal contact law (Mindlin friction in both)")
       ->check(CLI::IsMember({"hertz", "jkr"}))->capture_default_str();
+  cmd->add_option("--tangential", o->tangential,
+                  "tangential slot: mindlin (the issue's bed, LAMMPS tangential mindlin) or mindlin_deresiewicz "
+                  "(partial slip; the bed is then settled and cached with it)")
+      ->check(CLI::IsMember({"mindlin", "mindlin_deresiewicz"}))->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 1024))->capture_default_str();
   cmd->add_option("--steps", o->steps, "timed steps")->check(CLI::Range(1, 100000000))->capture_default_str();
   cmd->add_option("--relax-steps", o->relax_steps, "untimed steps after loading the settled bed (as bench.in)")

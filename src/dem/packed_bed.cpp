@@ -60,7 +60,7 @@ std::unique_ptr<Simulation> make_packed_bed_simulation(const PackedBedSpec& spec
   settings.parallel_threshold = spec.parallel_threshold;
   settings.model.normal = spec.model == PackedBedModel::jkr ? NormalLaw::jkr : NormalLaw::hertz;
   settings.model.damping = DampingLaw::restitution_elastic;
-  settings.model.tangential = TangentialLaw::mindlin;
+  settings.model.tangential = spec.tangential;
   settings.model.rolling = RollingLaw::none;
   auto simulation = std::make_unique<Simulation>(settings);
   Material m;

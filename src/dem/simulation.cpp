@@ -8,9 +8,16 @@
 #include <utility>
 
 #include "auger/core/error.hpp"
+#include "auger/dem/walls.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
+#endif
+
+#if defined(__GNUC__)
+#define AUGER_DEM_LAMBDA_INLINE __attribute__((always_inline))
+#else
+#define AUGER_DEM_LAMBDA_INLINE
 #endif
 
 namespace auger::dem {
@@ -114,7 +121,7 @@ const PairModel& Simulation::pair_model(int material_i, int material_j) const {
 void Simulation::initialize() {
   prepare();
   rebuild(true);
-  compute_forces(0.0);  // forces at the current instant: the springs hold their state at this time
+  compute_forces(0.0, false);  // forces at the current instant: the springs hold their state at this time
 }
 
 void Simulation::prepare() {
@@ -187,6 +194,22 @@ void Simulation::prepare() {
     }
   }
   if (settings_.skin_m == 0.0) settings_.skin_m = 0.3 * r_max;
+  // Walls whose surface cannot move (see wall_search_mask_): a tube or cone turns about its own axis, which
+  // leaves the surface in place; a plane is fixed when its translation velocity (probed as the velocity it
+  // reports at a contact) is zero. Every other wall is searched for all particles at every evaluation.
+  static_wall_.assign(walls_.size(), 0);
+  all_walls_static_ = true;
+  for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
+    const Wall* wall = walls_[wi].get();
+    bool fixed = dynamic_cast<const CylinderWall*>(wall) != nullptr || dynamic_cast<const ConeWall*>(wall) != nullptr;
+    if (dynamic_cast<const PlaneWall*>(wall) != nullptr) {
+      std::vector<WallContact> probe;
+      wall->find_contacts(Vec3{}, infinite, 0.0, probe);  // a plane reports any point within an infinite radius
+      fixed = probe.size() == 1 && probe[0].velocity == Vec3{};
+    }
+    static_wall_[wi] = (fixed && wi < 32) ? 1 : 0;
+    all_walls_static_ = all_walls_static_ && static_wall_[wi] != 0;
+  }
   wall_slot_key_.resize(n * wall_slots, 0);
   wall_slot_history_.resize(n * wall_slots);
   wall_loads_.assign(walls_.size(), WallLoad{});
@@ -261,7 +284,10 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
       if (it != saved.end() && it->first == key) pair_history_[k] = a < b ? it->second : flipped(it->second);
     }
   }
-  pair_output_.assign(pairs, PairOutput{});
+  pair_output_.resize(pairs);     // valid where pair_active_ says so
+  pair_active_.assign(pairs, 0);
+  ++list_version_;
+  build_wall_masks();
   ++rebuilds_;
 }
 
@@ -307,7 +333,7 @@ std::size_t Simulation::keep_only(const std::vector<std::size_t>& kept) {
     particles_.permute(kept);
     return n - kept.size();
   }
-  if (initialized_ && pair_output_.size() == list_.pair_count()) {
+  if (initialized_ && pair_output_.size() == list_.pair_count() && pair_active_.size() == list_.pair_count()) {
     // Take the removed particles' pair contributions of the last force evaluation out of the survivors' force
     // and torque (the gather added +force/torque_first to the first particle, −force/torque_second to the
     // second).
@@ -315,7 +341,7 @@ std::size_t Simulation::keep_only(const std::vector<std::size_t>& kept) {
     const auto& second = list_.second();
     for (std::size_t k = 0; k < pair_output_.size(); ++k) {
       const std::size_t i = first[k], j = second[k];
-      if (removed[i] == removed[j]) continue;
+      if (removed[i] == removed[j] || !pair_active_[k]) continue;
       const PairOutput& out = pair_output_[k];
       if (removed[j]) {
         particles_.force_n[i] -= out.force_n;
@@ -351,29 +377,131 @@ const ContactHistory* Simulation::pair_history(std::uint32_t id_a, std::uint32_t
   return nullptr;
 }
 
-template <bool Cohesive, bool Rolling>
-std::size_t Simulation::pair_forces(double history_dt_s) {
-  // One force per pair into pair_output_ (each pair and its history owned by one thread). Instantiated per
-  // normal law (cohesive or not) and rolling (any or none), chosen once per evaluation: the slot choice is
-  // shared by all pairs, so nothing in the loop switches on it.
+void Simulation::build_wall_masks() {
+  const std::size_t n = particles_.size();
+  const std::size_t wall_count = walls_.size();
+  wall_search_mask_.assign(n, 0U);
+  near_wall_particles_.clear();
+  if (wall_count == 0) return;
+  const double reach = wall_range_m_ + list_.skin();
+  std::vector<WallContact> buffer;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t mask = 0;
+    for (std::size_t wi = 0; wi < wall_count && wi < 32; ++wi) {
+      if (!static_wall_[wi]) continue;
+      buffer.clear();
+      walls_[wi]->find_contacts(particles_.position_m[i], particles_.radius_m[i], reach, buffer);
+      if (!buffer.empty()) mask |= 1U << wi;
+    }
+    wall_search_mask_[i] = mask;
+    if (mask != 0U) near_wall_particles_.push_back(static_cast<std::uint32_t>(i));
+    // A slot of a static wall that will not be searched would be found unseen (and freed) by the next
+    // evaluation anyway: free it now, so that a particle that is not searched at all holds no slot.
+    std::uint32_t* keys = &wall_slot_key_[i * wall_slots];
+    for (int s = 0; s < wall_slots; ++s) {
+      if (keys[s] == 0U) continue;
+      const std::size_t wi = keys[s] >> 16;
+      if (wi < 32 && wi < wall_count && static_wall_[wi] && !(mask & (1U << wi))) {
+        keys[s] = 0U;
+        wall_slot_history_[i * wall_slots + s] = ContactHistory{};
+      }
+    }
+  }
+}
+
+void Simulation::build_force_blocks(std::size_t blocks) {
+  const std::size_t n = particles_.size();
   const std::size_t pairs = list_.pair_count();
   const std::uint32_t* first = list_.first().data();
   const std::uint32_t* second = list_.second().data();
+  ForceBlocks& b = blocks_;
+  b.blocks = blocks;
+  b.list_version = list_version_;
+  b.particles = n;
+  // Balance an estimated cost: a pair costs 2, a particle 1 (gravity, kick), a near-wall particle 2 more.
+  std::vector<double> cost(n + 1, 0.0);
+  {
+    std::size_t k = 0, near = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      double c = 1.0;
+      while (k < pairs && first[k] == i) { c += 2.0; ++k; }
+      if (near < near_wall_particles_.size() && near_wall_particles_[near] == i) { c += 2.0; ++near; }
+      cost[i + 1] = cost[i] + c;
+    }
+  }
+  b.particle_start.assign(blocks + 1, n);
+  b.particle_start[0] = 0;
+  for (std::size_t t = 1; t < blocks; ++t) {
+    const double target = cost[n] * static_cast<double>(t) / static_cast<double>(blocks);
+    const auto it = std::lower_bound(cost.begin(), cost.end(), target);
+    b.particle_start[t] = std::max(b.particle_start[t - 1],
+                                   std::min(n, static_cast<std::size_t>(it - cost.begin())));
+  }
+  b.pair_start.assign(blocks + 1, pairs);
+  b.near_wall_start.assign(blocks + 1, near_wall_particles_.size());
+  for (std::size_t t = 0; t < blocks; ++t) {
+    const std::size_t start = b.particle_start[t];
+    b.pair_start[t] = static_cast<std::size_t>(
+        std::lower_bound(first, first + pairs, static_cast<std::uint32_t>(start)) - first);
+    b.near_wall_start[t] = static_cast<std::size_t>(
+        std::lower_bound(near_wall_particles_.begin(), near_wall_particles_.end(), static_cast<std::uint32_t>(start)) -
+        near_wall_particles_.begin());
+  }
+  // Block of a particle index (blocks are few: a linear scan of the boundaries per cross pair is cheap).
+  auto block_of = [&](std::size_t i) {
+    std::size_t t = 0;
+    while (t + 1 < blocks && i >= b.particle_start[t + 1]) ++t;
+    return t;
+  };
+  b.cross.clear();
+  b.cross_start.assign(blocks + 1, 0);
+  std::vector<std::vector<std::uint32_t>> incoming(blocks);
+  for (std::size_t t = 0; t < blocks; ++t) {
+    b.cross_start[t] = b.cross.size();
+    const std::size_t end = b.particle_start[t + 1];
+    for (std::size_t k = b.pair_start[t]; k < b.pair_start[t + 1]; ++k) {
+      if (second[k] < end) continue;
+      b.cross.push_back(static_cast<std::uint32_t>(k));
+      incoming[block_of(second[k])].push_back(static_cast<std::uint32_t>(k));
+    }
+  }
+  b.cross_start[blocks] = b.cross.size();
+  b.incoming.clear();
+  b.incoming_start.assign(blocks + 1, 0);
+  for (std::size_t t = 0; t < blocks; ++t) {
+    b.incoming_start[t] = b.incoming.size();
+    b.incoming.insert(b.incoming.end(), incoming[t].begin(), incoming[t].end());  // pair order within a block
+  }
+  b.incoming_start[blocks] = b.incoming.size();
+}
+
+template <bool Cohesive, bool Rolling>
+std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, bool& all_finite) {
+  // Instantiated per normal law (cohesive or not) and rolling (any or none), chosen once per evaluation: the
+  // slot choice is shared by all pairs, so nothing in the loop switches on it.
+  const std::size_t n = particles_.size();
+  const std::uint32_t* first = list_.first().data();
+  const std::uint32_t* second = list_.second().data();
   const Vec3* x = particles_.position_m.data();
-  const Vec3* v = particles_.velocity_m_s.data();
-  const Vec3* w = particles_.angular_velocity_rad_s.data();
+  Vec3* v = particles_.velocity_m_s.data();
+  Vec3* w = particles_.angular_velocity_rad_s.data();
+  Vec3* force = particles_.force_n.data();
+  Vec3* torque = particles_.torque_nm.data();
   const double* radius = particles_.radius_m.data();
   const double* mass = particles_.mass_kg.data();
   const double* inertia = particles_.inertia_kg_m2.data();
   const int* material = particles_.material.data();
   ContactHistory* history_of = pair_history_.data();
   PairOutput* output = pair_output_.data();
+  unsigned char* active_of = pair_active_.data();
   const PairModel* models = pair_models_.data();
   const std::size_t material_count = materials_.size();
   const bool single_model = material_count == 1;
   const bool need_rolling_inertia = Rolling && settings_.model.rolling == RollingLaw::epsd;
   const double dt = history_dt_s;  // spring increments v·dt (0 when re-evaluating the same instant)
+  const double half = 0.5 * dt_;
   const double range = particle_range_m_;
+  const Vec3 g = settings_.gravity_m_s2;
   // Minimum image by one conditional shift per periodic axis: between rebuilds positions are unwrapped by at
   // most skin/2 and listed pairs are closer than the cutoff (< L/2), so |d| < L and one shift suffices.
   bool periodic[3];
@@ -388,18 +516,11 @@ std::size_t Simulation::pair_forces(double history_dt_s) {
     if (c > half_length[axis]) c -= length[axis];
     else if (c < -half_length[axis]) c += length[axis];
   };
-  std::size_t active = 0;
-#pragma omp parallel reduction(+ : active) if (pairs >= settings_.parallel_threshold)
-  {
-  // R*^{1/3} of the last JKR contact of this thread: one cube root per distinct R* (one in a monodisperse
-  // bed) instead of one per contact; the value is the same either way.
-  double memo_r_eff = -1.0, memo_cbrt_r_eff = 0.0;
-  (void)memo_r_eff;
-  (void)memo_cbrt_r_eff;
-#pragma omp for schedule(static)
-  for (std::ptrdiff_t kk = 0; kk < static_cast<std::ptrdiff_t>(pairs); ++kk) {
-    const std::size_t k = static_cast<std::size_t>(kk);
-    const std::uint32_t i = first[k], j = second[k];
+  // One pair: its force on the first particle and the torques on both into `result`, the history updated.
+  // Returns false (history reset where needed) when the pair exerts no force. `memo_*`: R*^{1/3} of the last
+  // JKR contact of this thread, one cube root per distinct R* (one in a monodisperse bed).
+  auto evaluate_pair = [&](std::size_t k, std::uint32_t i, std::uint32_t j, PairOutput& result, double& memo_r_eff,
+                           double& memo_cbrt_r_eff) AUGER_DEM_LAMBDA_INLINE -> bool {
     Vec3 d = x[i] - x[j];
     shift(d.x, 0);
     shift(d.y, 1);
@@ -408,13 +529,10 @@ std::size_t Simulation::pair_forces(double history_dt_s) {
     const double contact_distance = radius[i] + radius[j];
     const double reach = contact_distance + range;
     ContactHistory& history = history_of[k];
-    PairOutput& result = output[k];
     // Cheap rejection: squared distance first, no square root for pairs that do not touch.
-    if (dist2 >= reach * reach || dist2 == 0.0 ||
-        (!Cohesive && dist2 >= contact_distance * contact_distance)) {
-      result = PairOutput{};
+    if (dist2 >= reach * reach || dist2 == 0.0 || (!Cohesive && dist2 >= contact_distance * contact_distance)) {
       if (!is_default(history)) history = ContactHistory{};
-      continue;
+      return false;
     }
     const double dist = std::sqrt(dist2);
     const double inverse_dist = 1.0 / dist;
@@ -440,14 +558,14 @@ std::size_t Simulation::pair_forces(double history_dt_s) {
         memo_cbrt_r_eff = std::cbrt(memo_r_eff);
       }
       kin.cbrt_r_eff = memo_cbrt_r_eff;
+    } else {
+      (void)memo_r_eff;
+      (void)memo_cbrt_r_eff;
     }
-    const PairModel& model = single_model ? models[0] : models[static_cast<std::size_t>(material[i]) * material_count + material[j]];
+    const PairModel& model =
+        single_model ? models[0] : models[static_cast<std::size_t>(material[i]) * material_count + material[j]];
     ContactForce out;
-    if (!evaluate_contact(model, kin, dt, history, out)) {
-      result = PairOutput{};
-      continue;
-    }
-    ++active;
+    if (!evaluate_contact(model, kin, dt, history, out)) return false;
     const Vec3 lever_torque = cross(kin.normal, out.tangential_force_n);
     result.force_n = out.force_n;
     result.torque_first_nm = lever_torque * -lever_i;
@@ -462,155 +580,221 @@ std::size_t Simulation::pair_forces(double history_dt_s) {
         result.torque_second_nm -= normalized_or_zero(roll_j) * (out.rolling_force_n * radius[j]);
       }
     }
+    return true;
+  };
+
+  const std::size_t wall_count = walls_.size();
+  const double wall_range = wall_range_m_;
+  // Some wall may move, or the masks are not of this particle set: every particle is searched (against every
+  // wall that the mask does not rule out).
+  const bool masks_valid = wall_search_mask_.size() == n;
+  const bool search_all = !all_walls_static_ || !masks_valid;
+  const std::uint32_t* search_mask = wall_search_mask_.data();
+  const std::uint32_t* near_wall = near_wall_particles_.data();
+  const ForceBlocks& blocks = blocks_;
+  const std::size_t block_count = blocks.blocks;
+  std::exception_ptr wall_error;  // an exception must not leave an OpenMP region: keep the first, rethrow after
+  std::size_t active = 0, pair_active = 0, overflows = 0;
+  bool finite = true;
+  const int region_threads = static_cast<int>(block_count);
+#pragma omp parallel num_threads(region_threads) if (region_threads > 1) \
+    reduction(+ : active, pair_active, overflows) reduction(&& : finite)
+  {
+#ifdef _OPENMP
+    const std::size_t thread = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t team = static_cast<std::size_t>(omp_get_num_threads());
+#else
+    const std::size_t thread = 0;
+    const std::size_t team = 1;
+#endif
+    double memo_r_eff = -1.0, memo_cbrt_r_eff = 0.0;
+    std::vector<WallContact>& buffer = thread_wall_buffers_[thread];
+    std::vector<WallLoad>& local_loads = thread_wall_loads_[thread];
+    std::fill(local_loads.begin(), local_loads.end(), WallLoad{});
+    // Phase 1: the cross pairs of this thread's blocks (a team smaller than the block count takes several).
+    if (block_count > 1) {
+      for (std::size_t b = thread; b < block_count; b += team) {
+        for (std::size_t c = blocks.cross_start[b]; c < blocks.cross_start[b + 1]; ++c) {
+          const std::size_t k = blocks.cross[c];
+          const bool touching = evaluate_pair(k, first[k], second[k], output[k], memo_r_eff, memo_cbrt_r_eff);
+          active_of[k] = touching ? 1 : 0;
+          pair_active += touching ? 1U : 0U;
+        }
+      }
+#pragma omp barrier
+    }
+    // Phase 2: per block, gravity, incoming cross pairs, own pairs (pair order), walls, the half kick.
+    for (std::size_t b = thread; b < block_count; b += team) {
+      const std::size_t begin = blocks.particle_start[b], end = blocks.particle_start[b + 1];
+      for (std::size_t i = begin; i < end; ++i) {
+        force[i] = g * mass[i];
+        torque[i] = Vec3{};
+      }
+      for (std::size_t c = blocks.incoming_start[b]; c < blocks.incoming_start[b + 1]; ++c) {
+        const std::size_t k = blocks.incoming[c];
+        if (!active_of[k]) continue;
+        const std::uint32_t j = second[k];
+        force[j] -= output[k].force_n;
+        torque[j] += output[k].torque_second_nm;
+      }
+      for (std::size_t k = blocks.pair_start[b]; k < blocks.pair_start[b + 1]; ++k) {
+        const std::uint32_t i = first[k], j = second[k];
+        if (j >= end) {  // cross pair, evaluated in phase 1
+          if (!active_of[k]) continue;
+          force[i] += output[k].force_n;
+          torque[i] += output[k].torque_first_nm;
+          continue;
+        }
+        PairOutput& result = output[k];
+        const bool touching = evaluate_pair(k, i, j, result, memo_r_eff, memo_cbrt_r_eff);
+        active_of[k] = touching ? 1 : 0;
+        if (!touching) continue;
+        ++pair_active;
+        force[i] += result.force_n;
+        torque[i] += result.torque_first_nm;
+        force[j] -= result.force_n;
+        torque[j] += result.torque_second_nm;
+      }
+      if (wall_count > 0) {
+        auto walls_of = [&](std::size_t i) {
+          std::uint32_t* keys = &wall_slot_key_[i * wall_slots];
+          ContactHistory* slots = &wall_slot_history_[i * wall_slots];
+          const std::uint32_t mask = masks_valid ? search_mask[i] : ~0U;
+          Vec3 f = force[i], t = torque[i];
+          unsigned seen = 0;
+          for (std::size_t wi = 0; wi < wall_count; ++wi) {
+            if (wi < 32 && static_wall_[wi] && !(mask & (1U << wi))) continue;  // out of reach until the next build
+            buffer.clear();
+            walls_[wi]->find_contacts(x[i], radius[i], wall_range, buffer);
+            const PairModel& model = pair_models_[pair_index(material[i], walls_[wi]->material_id())];
+            for (const WallContact& c : buffer) {
+              const std::uint32_t key =
+                  (static_cast<std::uint32_t>(wi) << 16) + static_cast<std::uint32_t>(c.patch) + 1U;
+              int slot = -1;
+              for (int s = 0; s < wall_slots; ++s) {
+                if (keys[s] == key) { slot = s; break; }
+              }
+              ContactHistory scratch;
+              ContactHistory& history = slot >= 0 ? slots[slot] : scratch;
+              ContactKinematics kin;
+              kin.normal = c.normal;
+              kin.overlap_m = radius[i] - c.distance;
+              kin.r_eff_m = radius[i];
+              kin.m_eff_kg = mass[i];
+              // Both velocities at the wall's contact point (distance `c.distance` from the centre), so that a
+              // sphere moving rigidly with the wall has zero relative velocity.
+              const double lever = c.distance;
+              kin.velocity_m_s = v[i] + cross(w[i], c.normal * -lever) - c.velocity;
+              kin.angular_velocity_rad_s = w[i] - wall_spin_[wi];
+              kin.rolling_inertia_kg_m2 = inertia[i] + mass[i] * radius[i] * radius[i];
+              ContactForce out;
+              const bool touching = evaluate_contact(model, kin, dt, history, out);
+              if (slot < 0 && !is_default(scratch)) {
+                for (int s = 0; s < wall_slots; ++s) {
+                  if (keys[s] == 0U && !(seen & (1U << s))) { slot = s; break; }
+                }
+                if (slot >= 0) {
+                  keys[slot] = key;
+                  slots[slot] = scratch;
+                } else {
+                  ++overflows;  // every slot taken: this contact goes on without memory (counted, see docs/dem.md)
+                }
+              }
+              if (slot >= 0) seen |= 1U << slot;
+              if (!touching) continue;
+              ++active;
+              f += out.force_n;
+              t += cross(c.normal, out.tangential_force_n) * -lever + out.rolling_torque_nm;
+              if (out.rolling_force_n > 0.0) {
+                const Vec3 roll = w[i] - c.normal * dot(c.normal, w[i]);
+                t -= normalized_or_zero(roll) * (out.rolling_force_n * radius[i]);
+              }
+              local_loads[wi].force_n -= out.force_n;
+              local_loads[wi].torque_about_origin_nm -= cross(c.point, out.force_n);
+            }
+          }
+          bool any_key = false;
+          for (int s = 0; s < wall_slots; ++s) any_key = any_key || keys[s] != 0U;
+          if (any_key) {
+            for (int s = 0; s < wall_slots; ++s) {
+              if (keys[s] != 0U && (!(seen & (1U << s)) || is_default(slots[s]))) {
+                keys[s] = 0U;
+                slots[s] = ContactHistory{};
+              }
+            }
+          }
+          force[i] = f;
+          torque[i] = t;
+        };
+        try {
+          if (search_all) {
+            for (std::size_t i = begin; i < end; ++i) walls_of(i);
+          } else {
+            for (std::size_t q = blocks.near_wall_start[b]; q < blocks.near_wall_start[b + 1]; ++q) walls_of(near_wall[q]);
+          }
+        } catch (...) {
+#pragma omp critical(auger_dem_wall_error)
+          if (!wall_error) wall_error = std::current_exception();
+        }
+      }
+      if (kick_half_step) {
+        for (std::size_t i = begin; i < end; ++i) {
+          v[i] += force[i] * (half / mass[i]);
+          w[i] += torque[i] * (half / inertia[i]);
+          finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
+        }
+      }
+    }
   }
+  if (wall_error) std::rethrow_exception(wall_error);
+  // Wall loads summed in thread order (deterministic for a fixed thread count).
+  for (std::size_t t = 0; t < thread_wall_loads_.size(); ++t) {
+    for (std::size_t wi = 0; wi < wall_count; ++wi) {
+      wall_loads_[wi].force_n += thread_wall_loads_[t][wi].force_n;
+      wall_loads_[wi].torque_about_origin_nm += thread_wall_loads_[t][wi].torque_about_origin_nm;
+    }
   }
-  return active;
+  wall_slot_overflows_ += overflows;
+  all_finite = finite;
+  active_pair_contacts_ = pair_active;
+  return active + pair_active;
 }
 
-void Simulation::compute_forces(double history_dt_s) {
-  for (auto& w : walls_) w->set_time(time_);
+bool Simulation::compute_forces(double history_dt_s, bool kick_half_step) {
+  for (auto& wall : walls_) wall->set_time(time_);
   const std::size_t n = particles_.size();
-  const std::size_t parallel_threshold = settings_.parallel_threshold;
-  const auto& x = particles_.position_m;
-  const auto& v = particles_.velocity_m_s;
-  const auto& w = particles_.angular_velocity_rad_s;
-  const auto& radius = particles_.radius_m;
-  const auto& mass = particles_.mass_kg;
-  const auto& inertia = particles_.inertia_kg_m2;
-  const auto& material = particles_.material;
-  const double dt = history_dt_s;
-
-  // Phase 1: pair forces.
-  bool cohesive = false;
-  for (const PairModel& model : pair_models_) cohesive = cohesive || model.cohesive();
-  const bool rolling = settings_.model.rolling != RollingLaw::none;
-  std::size_t active = 0;
-  if (cohesive) {
-    active = rolling ? pair_forces<true, true>(dt) : pair_forces<true, false>(dt);
-  } else {
-    active = rolling ? pair_forces<false, true>(dt) : pair_forces<false, false>(dt);
+#ifdef _OPENMP
+  const std::size_t threads =
+      n >= settings_.parallel_threshold ? static_cast<std::size_t>(std::max(1, omp_get_max_threads())) : 1;
+#else
+  const std::size_t threads = 1;
+#endif
+  const std::size_t blocks = std::max<std::size_t>(1, std::min(threads, n));
+  if (blocks_.blocks != blocks || blocks_.list_version != list_version_ || blocks_.particles != n) {
+    build_force_blocks(blocks);
   }
-  active_pair_contacts_ = active;
-  // Phase 2: per particle, gather pair forces, add gravity and wall contacts.
-  const auto& offset = list_.incident_offset();
-  const auto& incident = list_.incident();
-  const Vec3 g = settings_.gravity_m_s2;
-  const double wall_range = wall_range_m_;
   const std::size_t wall_count = walls_.size();
   for (auto& load : wall_loads_) load = WallLoad{};
   wall_spin_.resize(wall_count);
   for (std::size_t wi = 0; wi < wall_count; ++wi) wall_spin_[wi] = walls_[wi]->angular_velocity_rad_s();
-  // Per-thread scratch, allocated once (not per step or contact).
-#ifdef _OPENMP
-  const std::size_t threads = static_cast<std::size_t>(omp_get_max_threads());
-#else
-  const std::size_t threads = 1;
-#endif
-  if (thread_wall_buffers_.size() < threads) thread_wall_buffers_.resize(threads);
-  if (thread_wall_loads_.size() < threads) thread_wall_loads_.resize(threads);
-  for (std::size_t k = 0; k < threads; ++k) thread_wall_loads_[k].resize(wall_count);
-  std::exception_ptr wall_error;  // an exception must not leave an OpenMP region: keep the first, rethrow after
-  std::size_t overflows = 0;
-#pragma omp parallel reduction(+ : active, overflows) if (n >= parallel_threshold)
-  {
-#ifdef _OPENMP
-    const std::size_t thread = static_cast<std::size_t>(omp_get_thread_num());
-#else
-    const std::size_t thread = 0;
-#endif
-    std::vector<WallContact>& buffer = thread_wall_buffers_[thread];
-    std::vector<WallLoad>& local_loads = thread_wall_loads_[thread];
-    std::fill(local_loads.begin(), local_loads.end(), WallLoad{});
-#pragma omp for schedule(static)
-    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
-      const std::size_t i = static_cast<std::size_t>(ii);
-      Vec3 f = g * mass[i];
-      Vec3 t{};
-      for (std::uint32_t e = offset[i]; e < offset[i + 1]; ++e) {
-        const std::uint32_t entry = incident[e];
-        const PairOutput& pair = pair_output_[entry >> 1];
-        // Branch-free (the side bit is unpredictable): a + (−1)·b is exactly a − b in IEEE arithmetic.
-        const bool second_side = (entry & 1U) != 0U;
-        f += pair.force_n * (second_side ? -1.0 : 1.0);
-        t += second_side ? pair.torque_second_nm : pair.torque_first_nm;
-      }
-      if (wall_count > 0) try {
-        std::uint32_t* keys = &wall_slot_key_[i * wall_slots];
-        ContactHistory* slots = &wall_slot_history_[i * wall_slots];
-        unsigned seen = 0;
-        for (std::size_t wi = 0; wi < wall_count; ++wi) {
-          buffer.clear();
-          walls_[wi]->find_contacts(x[i], radius[i], wall_range, buffer);
-          const PairModel& model = pair_models_[pair_index(material[i], walls_[wi]->material_id())];
-          for (const WallContact& c : buffer) {
-            const std::uint32_t key = (static_cast<std::uint32_t>(wi) << 16) + static_cast<std::uint32_t>(c.patch) + 1U;
-            int slot = -1;
-            for (int s = 0; s < wall_slots; ++s) {
-              if (keys[s] == key) { slot = s; break; }
-            }
-            ContactHistory scratch;
-            ContactHistory& history = slot >= 0 ? slots[slot] : scratch;
-            ContactKinematics kin;
-            kin.normal = c.normal;
-            kin.overlap_m = radius[i] - c.distance;
-            kin.r_eff_m = radius[i];
-            kin.m_eff_kg = mass[i];
-            // Both velocities at the wall's contact point (distance `c.distance` from the centre), so that a
-            // sphere moving rigidly with the wall has zero relative velocity.
-            const double lever = c.distance;
-            kin.velocity_m_s = v[i] + cross(w[i], c.normal * -lever) - c.velocity;
-            kin.angular_velocity_rad_s = w[i] - wall_spin_[wi];
-            kin.rolling_inertia_kg_m2 = inertia[i] + mass[i] * radius[i] * radius[i];
-            ContactForce out;
-            const bool touching = evaluate_contact(model, kin, dt, history, out);
-            if (slot < 0 && !is_default(scratch)) {
-              for (int s = 0; s < wall_slots; ++s) {
-                if (keys[s] == 0U && !(seen & (1U << s))) { slot = s; break; }
-              }
-              if (slot >= 0) {
-                keys[slot] = key;
-                slots[slot] = scratch;
-              } else {
-                ++overflows;  // every slot taken: this contact goes on without memory (counted, see docs/dem.md)
-              }
-            }
-            if (slot >= 0) seen |= 1U << slot;
-            if (!touching) continue;
-            ++active;
-            f += out.force_n;
-            t += cross(c.normal, out.tangential_force_n) * -lever + out.rolling_torque_nm;
-            if (out.rolling_force_n > 0.0) {
-              const Vec3 roll = w[i] - c.normal * dot(c.normal, w[i]);
-              t -= normalized_or_zero(roll) * (out.rolling_force_n * radius[i]);
-            }
-            local_loads[wi].force_n -= out.force_n;
-            local_loads[wi].torque_about_origin_nm -= cross(c.point, out.force_n);
-          }
-        }
-        bool any_key = false;
-        for (int s = 0; s < wall_slots; ++s) any_key = any_key || keys[s] != 0U;
-        if (any_key) for (int s = 0; s < wall_slots; ++s) {
-          if (keys[s] != 0U && (!(seen & (1U << s)) || is_default(slots[s]))) {
-            keys[s] = 0U;
-            slots[s] = ContactHistory{};
-          }
-        }
-      } catch (...) {
-#pragma omp critical(auger_dem_wall_error)
-        if (!wall_error) wall_error = std::current_exception();
-      }
-      particles_.force_n[i] = f;
-      particles_.torque_nm[i] = t;
-    }
-#pragma omp critical(auger_dem_wall_loads)
-    for (std::size_t wi = 0; wi < wall_count; ++wi) {
-      wall_loads_[wi].force_n += local_loads[wi].force_n;
-      wall_loads_[wi].torque_about_origin_nm += local_loads[wi].torque_about_origin_nm;
-    }
+  // Per-thread scratch, allocated once (not per step or contact); stale loads of unused threads are zeroed.
+  if (thread_wall_buffers_.size() < blocks) thread_wall_buffers_.resize(blocks);
+  if (thread_wall_loads_.size() < blocks) thread_wall_loads_.resize(blocks);
+  for (auto& loads : thread_wall_loads_) loads.assign(wall_count, WallLoad{});
+  bool cohesive = false;
+  for (const PairModel& model : pair_models_) cohesive = cohesive || model.cohesive();
+  const bool rolling = settings_.model.rolling != RollingLaw::none;
+  bool finite = true;
+  std::size_t active = 0;
+  if (cohesive) {
+    active = rolling ? force_pass<true, true>(history_dt_s, kick_half_step, finite)
+                     : force_pass<true, false>(history_dt_s, kick_half_step, finite);
+  } else {
+    active = rolling ? force_pass<false, true>(history_dt_s, kick_half_step, finite)
+                     : force_pass<false, false>(history_dt_s, kick_half_step, finite);
   }
-  if (wall_error) std::rethrow_exception(wall_error);
   active_contacts_ = active;
-  wall_slot_overflows_ += overflows;
+  return finite;
 }
 
 void Simulation::step() {
@@ -628,7 +812,7 @@ void Simulation::step() {
   const std::size_t parallel_threshold = settings_.parallel_threshold;
   // Velocity Verlet (Swope et al. 1982): half kick, drift, forces, half kick. Spheres: ω̇ = τ/I. The drift
   // also finds the largest displacement since the last list build (the list's needs_rebuild, fused and
-  // parallel).
+  // parallel); the second half kick is fused into the force pass (per block, after its forces are complete).
   const auto& reference = list_.reference_positions();
   const bool have_reference = reference.size() == n;
   double max_displacement2 = 0.0;
@@ -651,16 +835,8 @@ void Simulation::step() {
     force_rebuild_ = false;
     force_sort_ = false;
   }
-  compute_forces(dt_);
+  const bool finite = compute_forces(dt_, true);
   const std::size_t n_after = particles_.size();  // an outlet rebuild may have removed particles
-  bool finite = true;
-#pragma omp parallel for schedule(static) reduction(&& : finite) if (n_after >= parallel_threshold)
-  for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n_after); ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    v[i] += f[i] * (half / m[i]);
-    w[i] += t[i] * (half / inertia[i]);
-    finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
-  }
   if (!finite) {
     // Rare path: name the first particle that blew up (serial scan) and the step.
     std::size_t bad = 0;

@@ -41,6 +41,10 @@ void check_random(std::array<bool, 3> periodic, Vec3 hi, std::size_t n, unsigned
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
     const auto a = list.first()[k], b = list.second()[k];
     EXPECT_LT(a, b);
+    // Sorted by the first particle: the force pass splits the pairs into blocks by their first particle.
+    if (k > 0) {
+      EXPECT_LE(list.first()[k - 1], a) << "pair " << k;
+    }
     EXPECT_TRUE(found.emplace(a, b).second) << "duplicate pair " << a << "," << b;
   }
   const auto expected = brute_force(x, r, box, extra + skin);

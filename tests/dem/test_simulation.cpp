@@ -8,6 +8,7 @@
 #include <random>
 
 #include "auger/core/error.hpp"
+#include "auger/dem/packed_bed.hpp"  // set_dem_threads
 #include "auger/dem/simulation.hpp"
 #include "auger/dem/walls.hpp"
 #include "small_bed.hpp"
@@ -415,8 +416,9 @@ TEST(TimeStep, AutomaticFromRayleighAndUnstableFixedStepRejected) {
 }
 
 TEST(Parallel, ThreadedRunMatchesSerialRunExactly) {
-  // Pair forces go to per-pair buffers and are gathered per particle in a fixed order, so the result must not
-  // depend on the thread count: positions must agree bit for bit (periodic x, y; cohesive, rolling, walls).
+  // Every particle sums its pair forces in list order whatever the block partition of the threaded force pass
+  // (simulation.hpp, ForceBlocks), so the result must not depend on the thread count: positions must agree
+  // bit for bit (periodic x, y; cohesive, rolling, walls).
   auto run = [](std::size_t threshold) {
     SimulationSettings s;
     const double w = 0.012;
@@ -443,15 +445,27 @@ TEST(Parallel, ThreadedRunMatchesSerialRunExactly) {
     return sim;
   };
   const auto serial = run(std::size_t(-1));
-  const auto threaded = run(0);
-  ASSERT_EQ(serial->particles().size(), threaded->particles().size());
   EXPECT_GT(serial->neighbor_rebuilds(), 2u);
-  std::vector<Vec3> by_id_serial(serial->particles().size()), by_id_threaded(serial->particles().size());
+  std::vector<Vec3> by_id_serial(serial->particles().size());
   for (std::size_t i = 0; i < serial->particles().size(); ++i) {
     by_id_serial[serial->particles().id[i]] = serial->particles().position_m[i];
-    by_id_threaded[threaded->particles().id[i]] = threaded->particles().position_m[i];
   }
-  for (std::size_t k = 0; k < by_id_serial.size(); ++k) EXPECT_EQ(by_id_serial[k], by_id_threaded[k]) << "id " << k;
+  // The default team, then 3 and 4 threads: the force pass splits the particles into one block per thread,
+  // with pairs across every block boundary (100 spheres, 4 layers), so each count tests another partition.
+  const int default_threads = set_dem_threads(0);
+  for (const int threads : {default_threads, 3, 4}) {
+    set_dem_threads(threads);
+    const auto threaded = run(0);
+    ASSERT_EQ(serial->particles().size(), threaded->particles().size());
+    std::vector<Vec3> by_id_threaded(serial->particles().size());
+    for (std::size_t i = 0; i < threaded->particles().size(); ++i) {
+      by_id_threaded[threaded->particles().id[i]] = threaded->particles().position_m[i];
+    }
+    for (std::size_t k = 0; k < by_id_serial.size(); ++k) {
+      EXPECT_EQ(by_id_serial[k], by_id_threaded[k]) << "id " << k << ", " << threads << " threads";
+    }
+  }
+  set_dem_threads(default_threads);
 }
 
 TEST(RollingResistance, NoRollingTorqueFromACoRotatingTube) {
@@ -555,4 +569,51 @@ TEST(WallHistory, SlotOverflowIsCounted) {
   };
   EXPECT_EQ(overflows(6), 0u);
   EXPECT_GT(overflows(7), 0u);
+}
+
+TEST(NearWallMask, SpheresFromFarAwayStillHitStaticWallsAcrossListRebuilds) {
+  // Static walls (a plane, a tube) are searched only for the particles that were within reach at the last list
+  // build (simulation.hpp, wall_search_mask_). Two spheres start 19 and 4 radii away from the floor and the
+  // tube and fly at them through many rebuilds; a stale mask would let them pass through. Against the
+  // closed-form bound: with restitution e = 0.5 the rebound normal speed is e·v0 (the 1 % tests of the damping
+  // are in validation/dem_contact); here 0.3·v0 < rebound < 0.7·v0 only tells a bounce from a pass-through.
+  SimulationSettings s;
+  s.box = Box{{-0.01, -0.01, -0.002}, {0.01, 0.01, 0.03}, {false, false, false}};
+  s.gravity_m_s2 = {0.0, 0.0, 0.0};
+  Simulation sim(s);
+  const int m = sim.add_material(test_beds::soft_test_material());
+  InteractionProperties props;
+  props.restitution = 0.5;
+  props.friction = 0.0;
+  sim.set_interaction(m, m, props);
+  sim.add_wall(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, m));
+  sim.add_wall(std::make_unique<CylinderWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, 0.008, -0.002, 0.03, true, m));
+  const double v0 = 0.5, radius = 1e-3;
+  const std::uint32_t falling = sim.add_particle({-0.003, 0.0, 0.02}, {0.0, 0.0, -v0}, radius, m);
+  const std::uint32_t sideways = sim.add_particle({0.003, 0.0, 0.015}, {v0, 0.0, 0.0}, radius, m);
+  sim.initialize();
+  const std::size_t rebuilds_before = sim.neighbor_rebuilds();
+  double lowest = 1.0, outermost = 0.0;
+  while (sim.time_s() < 0.05) {
+    sim.step();
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+      const Vec3& x = sim.particles().position_m[i];
+      if (sim.particles().id[i] == falling) lowest = std::min(lowest, x.z);
+      if (sim.particles().id[i] == sideways) outermost = std::max(outermost, std::hypot(x.x, x.y));
+    }
+  }
+  EXPECT_GT(sim.neighbor_rebuilds() - rebuilds_before, 20u);  // the masks were rebuilt many times on the way
+  for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+    const Vec3& v = sim.particles().velocity_m_s[i];
+    if (sim.particles().id[i] == falling) {
+      EXPECT_GT(v.z, 0.3 * v0);
+      EXPECT_LT(v.z, 0.7 * v0);
+    } else {
+      EXPECT_LT(v.x, -0.3 * v0);
+      EXPECT_GT(v.x, -0.7 * v0);
+    }
+  }
+  // Hertz overlap at 0.5 m/s on this soft material is about 6 % of the radius: well short of 20 %.
+  EXPECT_GT(lowest, 0.8 * radius);
+  EXPECT_LT(outermost, 0.008 - 0.8 * radius);
 }

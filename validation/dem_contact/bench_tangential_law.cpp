@@ -1,7 +1,7 @@
 // bench_tangential_law PARTICLES hertz|jkr mindlin|mindlin_deresiewicz STEPS [CACHE_DIR]: the packed bed of
-// `auger bench packed-bed` (include/auger/dem/packed_bed.hpp: same material, lattice, floor, time step, skin)
-// with the tangential slot chosen, settled with that slot (cached as CACHE_DIR/tangential_<model>_<law>_<N>.ckpt),
-// then STEPS timed steps in timed_steps() — the function to give callgrind's --toggle-collect, so that the
+// `auger bench packed-bed` (make_packed_bed_simulation of include/auger/dem/packed_bed.hpp with
+// PackedBedSpec::tangential set: same material, lattice, floor, time step, skin), settled with that slot
+// (cached as CACHE_DIR/tangential_<model>_<law>_<N>.ckpt), then STEPS timed steps in timed_steps() — the function to give callgrind's --toggle-collect, so that the
 // instruction count covers the timed steps only. Prints one JSON line (wall and processor time, contacts).
 // Single-threaded by design (per-contact cost).
 #include <chrono>
@@ -13,40 +13,8 @@
 #include <string>
 
 #include "auger/dem/packed_bed.hpp"
-#include "auger/dem/walls.hpp"
 
 using namespace auger::dem;
-
-namespace {
-
-std::unique_ptr<Simulation> make_bed(const PackedBedSpec& spec, TangentialLaw law) {
-  // make_packed_bed_simulation with the tangential slot as a parameter.
-  const PackedBedLattice lattice = packed_bed_lattice(spec.particles);
-  SimulationSettings settings;
-  const double a = spec.lattice_spacing_m;
-  settings.box.lo = {0.0, 0.0, 0.0};
-  settings.box.hi = {lattice.nx * a, lattice.ny * a, 2.0 * lattice.nz * a};
-  settings.box.periodic = {true, true, false};
-  settings.gravity_m_s2 = {0.0, 0.0, -9.81};
-  settings.time_step_s = spec.time_step_s;
-  settings.skin_m = spec.skin_m;
-  settings.parallel_threshold = spec.parallel_threshold;
-  settings.model.normal = spec.model == PackedBedModel::jkr ? NormalLaw::jkr : NormalLaw::hertz;
-  settings.model.damping = DampingLaw::restitution_elastic;
-  settings.model.tangential = law;
-  auto sim = std::make_unique<Simulation>(settings);
-  const int m = sim->add_material(Material{"bench-sphere", PackedBedMaterial::density_kg_m3,
-                                           PackedBedMaterial::youngs_modulus_pa, PackedBedMaterial::poisson_ratio});
-  InteractionProperties p;
-  p.restitution = PackedBedMaterial::restitution;
-  p.friction = PackedBedMaterial::friction;
-  p.surface_energy_j_m2 = spec.model == PackedBedModel::jkr ? PackedBedMaterial::surface_energy_j_m2 : 0.0;
-  sim->set_interaction(m, m, p);
-  sim->add_wall(std::make_unique<PlaneWall>(Vec3{0.0, 0.0, 0.0}, Vec3{0.0, 0.0, 1.0}, m));
-  return sim;
-}
-
-}  // namespace
 
 [[gnu::noinline]] void timed_steps(Simulation& sim, std::size_t steps) { sim.run_steps(steps); }
 
@@ -60,14 +28,13 @@ int main(int argc, char** argv) {
     spec.particles = std::stoul(argv[1]);
     const std::string model = argv[2], law_name = argv[3];
     spec.model = model == "jkr" ? PackedBedModel::jkr : PackedBedModel::hertz;
-    const TangentialLaw law = law_name == "mindlin_deresiewicz" ? TangentialLaw::mindlin_deresiewicz
-                                                                : TangentialLaw::mindlin;
+    spec.tangential = law_name == "mindlin_deresiewicz" ? TangentialLaw::mindlin_deresiewicz : TangentialLaw::mindlin;
     const std::size_t steps = std::stoul(argv[4]);
     const std::string cache_dir = argc > 5 ? argv[5] : ".";
     const std::string cache = (std::filesystem::path(cache_dir) / ("tangential_" + model + "_" + law_name + "_" +
                                                                   std::to_string(spec.particles) + ".ckpt"))
                                   .string();
-    auto sim = make_bed(spec, law);
+    auto sim = make_packed_bed_simulation(spec);  // the tangential slot through the spec
     if (std::filesystem::exists(cache)) {
       sim->read_checkpoint(cache);
     } else {

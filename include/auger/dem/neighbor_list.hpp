@@ -39,7 +39,8 @@ struct Box {
   }
 };
 
-/// Half Verlet list: each unordered pair (first[k] < second[k] in storage index) appears once.
+/// Half Verlet list: each unordered pair (first[k] < second[k] in storage index) appears once, the pairs sorted
+/// by first[k] (the simulation's force pass partitions them by their first particle).
 class NeighborList {
  public:
   /// Builds the list of pairs with centre distance < R_i + R_j + extra_range + skin. Throws InputError when a

@@ -28,6 +28,8 @@ PackedBedLattice packed_bed_lattice(std::size_t particles);
 struct PackedBedSpec {
   std::size_t particles = 20480;
   PackedBedModel model = PackedBedModel::hertz;
+  /// Tangential slot: `mindlin` (the bed, as LAMMPS `tangential mindlin`) or `mindlin_deresiewicz`.
+  TangentialLaw tangential = TangentialLaw::mindlin;
   std::uint64_t seed = 48271;            ///< jitter and initial velocities
   double time_step_s = 3.2e-6;
   double skin_m = 2.0e-4;
@@ -114,8 +116,9 @@ struct PackedBedBenchmarkResult {
   double kinetic_energy_per_particle_j = 0.0;  ///< at the end of the timed steps
 };
 
-/// Settles (Hertz, as LAMMPS settle.in does, whatever the timed model) or loads the settled bed, relaxes it
-/// with the requested model, and times `steps` steps. Throws InputError for a bad particle count, IoError for
+/// Settles (Hertz, as LAMMPS settle.in does, whatever the timed normal law; with the spec's tangential slot, so
+/// the cached springs mean what the timed slot expects) or loads the settled bed, relaxes it with the requested
+/// model, and times `steps` steps. Throws InputError for a bad particle count, IoError for
 /// an unreadable cache.
 PackedBedBenchmarkResult run_packed_bed_benchmark(const PackedBedBenchmarkOptions& options);
 

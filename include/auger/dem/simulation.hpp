@@ -131,8 +131,15 @@ class Simulation {
   void rebuild(bool sort, const std::vector<std::size_t>* explicit_order = nullptr);
   /// Keeps the particles at these indices (increasing), removes the others (see remove_particles).
   std::size_t keep_only(const std::vector<std::size_t>& kept);
-  void compute_forces(double history_dt_s);
+  /// Force evaluation at the current positions: pair forces, gravity and walls into force_n/torque_nm. With
+  /// `kick_half_step` the second half kick of velocity Verlet follows per block (fused). Returns false when a
+  /// position or velocity is not finite after the kick (always true without the kick).
+  bool compute_forces(double history_dt_s, bool kick_half_step);
   std::size_t pair_index(int a, int b) const { return static_cast<std::size_t>(a) * materials_.size() + b; }
+  /// Partition of the particles into `blocks` contiguous index ranges for the force pass (see ForceBlocks).
+  void build_force_blocks(std::size_t blocks);
+  /// Which walls particle i must be searched against until the next list build (see wall_search_mask_).
+  void build_wall_masks();
 
   SimulationSettings settings_;
   std::vector<Material> materials_;
@@ -145,14 +152,31 @@ class Simulation {
   NeighborList list_;
   std::vector<ContactHistory> pair_history_;   // parallel to the list's pairs
   /// Result of one pair in the last force evaluation: force on the first particle (the second gets −force)
-  /// and the torques on each; zero for pairs that do not touch. One record per pair, so the per-particle
-  /// gather reads one contiguous block.
+  /// and the torques on each. Valid where pair_active_ is 1 (kept for remove_particles and for pairs that
+  /// cross a block boundary of the threaded force pass).
   struct PairOutput {
     Vec3 force_n, torque_first_nm, torque_second_nm;
   };
   template <bool Cohesive, bool Rolling>
-  std::size_t pair_forces(double history_dt_s);
-  std::vector<PairOutput> pair_output_;  // parallel to the list's pairs
+  std::size_t force_pass(double history_dt_s, bool kick_half_step, bool& finite);
+  std::vector<PairOutput> pair_output_;       // parallel to the list's pairs
+  std::vector<unsigned char> pair_active_;    // 1: the pair had a force in the last evaluation
+  /// The threaded force pass without per-pair buffers and a gather: block b owns the particles
+  /// [particle_start[b], particle_start[b+1]) and the pairs whose first particle it owns (the list is sorted
+  /// by first). Pairs whose second particle lies in a later block ("cross" pairs) are evaluated before a
+  /// barrier into pair_output_; after it each block adds, per particle, gravity, the incoming cross pairs and
+  /// its own pairs in pair order, then walls: the summation order of every particle is the list order, the
+  /// same for every block count (bit-identical results for any thread count).
+  struct ForceBlocks {
+    std::size_t blocks = 0;           ///< 0: not built
+    std::size_t list_version = 0;     ///< list_version_ it was built for
+    std::size_t particles = 0;
+    std::vector<std::size_t> particle_start, pair_start, cross_start, incoming_start, near_wall_start;
+    std::vector<std::uint32_t> cross;     ///< per block, in pair order: own pairs whose second is in a later block
+    std::vector<std::uint32_t> incoming;  ///< per block, in pair order: cross pairs whose second it owns
+  };
+  ForceBlocks blocks_;
+  std::size_t list_version_ = 0;  // incremented by every list build
   // Wall-contact history: fixed slots per particle, keyed by wall·2^16 + patch + 1 (0 = free).
   static constexpr int wall_slots = 6;
   std::vector<std::uint32_t> wall_slot_key_;
@@ -160,6 +184,14 @@ class Simulation {
   std::vector<std::pair<std::uint64_t, ContactHistory>> pending_histories_;  // from a checkpoint
   std::vector<std::vector<WallContact>> thread_wall_buffers_;  // per-thread scratch of the force loop
   std::vector<std::vector<WallLoad>> thread_wall_loads_;
+  /// Near-wall mask, rebuilt with the list: walls that cannot move (static_wall_, the first 32) are searched
+  /// for particle i only where bit w of wall_search_mask_[i] is set, i.e. where the wall lay within
+  /// R + range + skin of the centre at the list build (a centre moves less than skin/2 before the next one).
+  /// Other walls are searched for every particle. near_wall_particles_: the particles with any bit set.
+  std::vector<unsigned char> static_wall_;
+  bool all_walls_static_ = true;
+  std::vector<std::uint32_t> wall_search_mask_;
+  std::vector<std::uint32_t> near_wall_particles_;
   std::vector<Vec3> wall_spin_;  // angular velocity of each wall, refreshed per force evaluation
   double particle_range_m_ = 0.0;  // largest |break-off overlap| of particle pairs
   double wall_range_m_ = 0.0;      // largest |break-off overlap| of particle–wall pairs
