@@ -1,6 +1,7 @@
 // `auger dem run|sweep|density`: the screw-conveyor DEM experiment from a case card, a speed sweep, and the
 // bulk-density calibration.
 #include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -25,12 +26,14 @@ struct DemRunCliOptions {
   std::vector<std::string> sets;
   int checkpoint_every = 0;
   std::string resume;
+  int threads = 0;
 };
 
 struct DemSweepCliOptions {
   std::string card;
   std::string rpms;
   int jobs = 1;
+  int threads = 0;
   std::vector<std::string> sets;
   std::string out;
   std::string format = "text";
@@ -65,6 +68,7 @@ void run_dem(const DemRunCliOptions& o) {
   opts.vtk_every = o.vtk_every;
   opts.checkpoint_every = o.checkpoint_every;
   opts.resume_dir = o.resume;
+  opts.threads = o.threads;
   opts.progress = [](const std::string& line) { progress("dem run: " + line); };
   const auto outcome = pipeline::run_dem_case(c, opts);
   const auto& r = outcome.result;
@@ -74,7 +78,18 @@ void run_dem(const DemRunCliOptions& o) {
     << "), " << fmt(o.has_rpm ? o.rpm : c.conveyor.speed_rpm) << " r/min, " << fmt(r.simulated_time_s) << " s simulated in "
     << r.steps << " steps of " << fmt(r.time_step_s) << " s\n"
     << "mass flow        " << fmt(r.mass_flow_kg_s) << " +- " << fmt(r.mass_flow_ci_kg_s) << " kg/s ("
-    << fmt(100.0 * c.conveyor.confidence) << " % CI, batch means after t = " << fmt(r.steady_start_s) << " s)\n"
+    << fmt(100.0 * c.conveyor.confidence) << " % CI, batch means after t = " << fmt(r.steady_start_s) << " s";
+  if (r.mass_flow.period_s > 0.0) {
+    t << "; " << r.mass_flow.estimate.batches << " batches of " << r.mass_flow.estimate.batch_size
+      << " revolution(s) of " << fmt(r.mass_flow.period_s) << " s, lag-1 correlation "
+      << fmt(r.mass_flow.estimate.lag1_batch_correlation);
+  }
+  t << ")\n";
+  if (r.prefill_count > 0) {
+    t << "pre-fill         " << r.prefill_count << " spheres, conveying-section fill ratio "
+      << fmt(r.prefill_fill_ratio) << " at t = 0\n";
+  }
+  t
     << "plug-flow bound  " << fmt(r.plug_flow_bound_kg_s) << " kg/s\n"
     << "fill ratio       " << fmt(r.fill_ratio.mean) << "\n"
     << "axial velocity   " << fmt(r.axial_velocity_m_s.mean) << " m/s\n"
@@ -106,6 +121,10 @@ void run_sweep(const DemSweepCliOptions& o) {
   pipeline::DemSweepOptions opts;
   opts.out_dir = o.out;
   opts.jobs = o.jobs;
+  // The sweep gives every run OMP_NUM_THREADS threads when it is set (otherwise cores/jobs): --threads sets it.
+  if (o.threads > 0 && ::setenv("OMP_NUM_THREADS", std::to_string(o.threads).c_str(), 1) != 0) {
+    throw InputError("--threads", std::to_string(o.threads), "could not set OMP_NUM_THREADS");
+  }
   opts.progress = [](const std::string& line) { progress("dem sweep: " + line); };
   const pipeline::DemSweepResult sweep = pipeline::run_dem_sweep(c, rpms, opts);
   std::ostringstream t;
@@ -170,6 +189,10 @@ const CommandRegistrar reg(60, [](CLI::App& app) {
                     "write a restart checkpoint to OUT/checkpoint every N-th output step (needs --out; 0: none)")
         ->check(CLI::NonNegativeNumber);
     cmd->add_option("--resume", o->resume, "continue the run from the checkpoint in DIR (same case and --set)");
+    cmd->add_option("--threads", o->threads,
+                    "OpenMP threads of the run (default 0: OMP_NUM_THREADS if set, else every core; the result does "
+                    "not depend on it)")
+        ->check(CLI::Range(0, 4096));
     cmd->callback([o] {
       if (o->vtk_every > 0 && o->out.empty()) {
         throw InputError("--vtk-every", "VTK frames need an output directory", "add --out DIR");
@@ -188,6 +211,10 @@ const CommandRegistrar reg(60, [](CLI::App& app) {
     cmd->add_option("--rpm", o->rpms, "comma-separated speeds [r/min], e.g. 60,80,100,120,140")->required();
     cmd->add_option("--jobs", o->jobs, "runs at the same time (each deterministic; default 1)")
         ->check(CLI::Range(1, 64))->capture_default_str();
+    cmd->add_option("--threads", o->threads,
+                    "OpenMP threads of each run (default: OMP_NUM_THREADS if set, else cores/jobs); on a loaded "
+                    "machine use 1")
+        ->check(CLI::Range(0, 4096));
     cmd->add_option("--set", o->sets, "KEY=VALUE card override for every run (repeatable)");
     cmd->add_option("--out", o->out, "output directory: sweep.csv, sweep.json, mass_flow_vs_speed.png, rpm_*/")
         ->required();

@@ -1,5 +1,5 @@
-// The screw-conveyor experiment: set-up of the full conveyor and the periodic slice, the particle factory, removal
-// (parking), the per-step measurements and the steady-state analysis.
+// The screw-conveyor experiment: set-up of the full conveyor and the periodic slice, the pre-fill, the particle
+// factory, removal of discharged spheres, the per-step measurements and the steady-state analysis.
 #include "auger/dem/conveyor.hpp"
 
 #include <algorithm>
@@ -59,10 +59,11 @@ constexpr int hopper_end_strips = 16;
 
 struct Layout {
   Box box;
-  double park_x0 = 0.0, park_spacing = 0.0;
-  std::size_t park_nx = 0, park_ny = 0;
-  double park_y0 = 0.0, park_z0 = 0.0;
 };
+
+// A sphere past this plane (or below removal_z) has left the conveyor: it counts as discharged.
+double removal_x(const ConveyorCase& c) { return c.tube_end_m + 2.0 * c.particles.radius_max_m + 0.005; }
+double removal_z(const ConveyorCase& c) { return -tube_radius(c) - 2.0 * c.particles.radius_max_m; }
 
 Layout make_layout(const ConveyorCase& c) {
   Layout l;
@@ -77,21 +78,17 @@ Layout make_layout(const ConveyorCase& c) {
   }
   const double half_y = std::max(r, 0.5 * c.hopper.width_m) + 4.0 * rmax;
   const double top = hopper_base_z(c) + c.hopper.height_m + 4.0 * rmax;
-  l.park_spacing = 3.0 * rmax;
-  l.park_x0 = c.tube_end_m + 0.05 + rmax;
-  l.park_nx = std::max<std::size_t>(1, static_cast<std::size_t>(0.2 / l.park_spacing));
-  l.park_y0 = -half_y + l.park_spacing;
-  l.park_ny = std::max<std::size_t>(1, static_cast<std::size_t>((2.0 * half_y - 2.0 * l.park_spacing) / l.park_spacing));
-  l.park_z0 = -r - 0.08;
+  // Beyond the removal plane a discharged sphere drifts for at most one sample window before it is deleted.
   l.box.lo = {c.tube_start_m - 0.02 - 4.0 * rmax, -half_y, -r - 0.1};
-  l.box.hi = {l.park_x0 + 0.2 + l.park_spacing, half_y, top};
+  l.box.hi = {removal_x(c) + 0.05 + 4.0 * rmax, half_y, top};
   return l;
 }
 
 // --- restart state: a text file of named fields, doubles in hexadecimal (exact) ------------------------------------
 
 constexpr const char* state_magic = "auger-conveyor-state";
-constexpr int state_version = 1;
+// Version 2: discharged spheres are deleted (version 1 parked them on a lattice: its park slots cannot be resumed).
+constexpr int state_version = 2;
 
 class StateWriter {
  public:
@@ -168,11 +165,6 @@ class StateReader {
   std::string path_;
 };
 
-Vec3 park_position(const Layout& l, std::size_t slot) {
-  const std::size_t ix = slot % l.park_nx, iy = (slot / l.park_nx) % l.park_ny, iz = slot / (l.park_nx * l.park_ny);
-  return {l.park_x0 + l.park_spacing * static_cast<double>(ix), l.park_y0 + l.park_spacing * static_cast<double>(iy),
-          l.park_z0 + l.park_spacing * static_cast<double>(iz)};
-}
 
 }  // namespace
 
@@ -212,6 +204,8 @@ void validate_conveyor_case(const ConveyorCase& c) {
   if (c.mode == ConveyorMode::periodic) {
     require(c.periodic_pitches >= 1 && c.periodic_pitches <= 20, "periodic.pitches", c.periodic_pitches,
             "use 1..20 pitches");
+    require(c.prefill_fill_level == 0.0, "prefill.fill_level", c.prefill_fill_level,
+            "the pre-fill is for the full conveyor; the periodic slice is filled by periodic.fill_level: set 0");
     require(c.fill_level > 0.0 && c.fill_level <= 1.0, "periodic.fill_level", c.fill_level, "give 0 < fill <= 1");
     require(periodic_length(c) > 2.0 * (2.0 * c.particles.radius_max_m) * 2.0, "periodic.pitches",
             periodic_length(c), "the periodic length must exceed four particle diameters");
@@ -232,6 +226,9 @@ void validate_conveyor_case(const ConveyorCase& c) {
     require(c.hopper.height_m > 8.0 * c.particles.radius_max_m, "hopper.height_m", c.hopper.height_m,
             "give a hopper taller than 8 particle radii");
     require(c.hopper.feed_interval_s > 0.0, "hopper.feed_interval_s", c.hopper.feed_interval_s, "give > 0");
+    require(std::isfinite(c.prefill_fill_level) && c.prefill_fill_level >= 0.0 && c.prefill_fill_level <= 2.0,
+            "prefill.fill_level", c.prefill_fill_level,
+            "give a fill ratio in [0, 2] (0: empty start; 1: the card's bulk density in the free volume)");
     require(g.flight_start_m >= c.tube_start_m - 1e-12 && g.flight_end_m <= c.tube_end_m + 1e-12,
             "screw.flight_end_m", g.flight_end_m, "keep the screw inside the tube [start_m, end_m]");
   }
@@ -459,18 +456,14 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   const double free_volume_per_pitch = screw->free_volume_per_pitch_m3();
   const double section_pitches = (section_hi - section_lo) / lead(c);
 
-  // Bookkeeping by persistent id.
-  std::vector<unsigned char> active;  // 1 in the system, 0 parked
+  // Bookkeeping by persistent id (ids are never reused).
+  std::vector<unsigned char> active;  // 1 in the system, 0 discharged (deleted or waiting for deletion)
   std::vector<double> entry_time;
-  std::vector<std::uint32_t> parked;  // ids, reusable by the factory
-  std::vector<std::size_t> park_slot_of;  // by id
-  std::vector<std::size_t> free_slots;
-  std::size_t next_slot = 0;
+  std::vector<std::uint32_t> to_remove;  // discharged, still in the engine until the next flush
   auto grow = [&](std::uint32_t id) {
     if (id >= active.size()) {
       active.resize(id + 1, 0);
       entry_time.resize(id + 1, 0.0);
-      park_slot_of.resize(id + 1, std::numeric_limits<std::size_t>::max());
     }
   };
   const double sensor_x = periodic ? 0.5 * periodic_length(c) : c.tube_end_m;
@@ -484,7 +477,6 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   CrossingCounter backflow_sensor({backflow_x, 0, 0}, axis, periodic ? periodic_length(c) : 0.0, clearance);
 
   std::mt19937_64 rng(c.seed);
-  bool rebuild_pending = false;  // a list rebuild was requested for the next step (not in the engine's checkpoint)
   const double mean_particle_mass = c.particles.material.density_kg_m3 * 4.0 / 3.0 * pi * mean_cube_radius(c.particles);
 
   auto register_insert = [&](std::uint32_t id, double mass) {
@@ -552,18 +544,11 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       near_centres.push_back(p.position_m[i]);
       near_radii.push_back(p.radius_m[i]);
     }
-    std::vector<std::uint32_t> recycled;
-    std::vector<std::size_t> index_of_id(active.size(), std::numeric_limits<std::size_t>::max());
-    for (std::size_t i = 0; i < p.size(); ++i) index_of_id[p.id[i]] = i;
     std::size_t inserted = 0;
     const std::size_t attempts = 30 * c.hopper.max_per_feed;
     for (std::size_t a = 0; a < attempts && inserted < c.hopper.max_per_feed; ++a) {
-      double radius = c.particles.radius_min_m + (c.particles.radius_max_m - c.particles.radius_min_m) * unit(rng);
-      std::uint32_t reuse = std::numeric_limits<std::uint32_t>::max();
-      if (!parked.empty()) {
-        reuse = parked.back();
-        radius = p.radius_m[index_of_id[reuse]];  // the recycled sphere keeps its radius
-      }
+      const double radius =
+          c.particles.radius_min_m + (c.particles.radius_max_m - c.particles.radius_min_m) * unit(rng);
       const Vec3 centre{c.tube_start_m + radius + (c.feed_length_m - 2.0 * radius) * unit(rng),
                         -w + radius + (2.0 * (w - radius)) * unit(rng), band_lo + (band_hi - band_lo) * unit(rng)};
       bool clear = true;
@@ -575,29 +560,15 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       near_centres.push_back(centre);
       near_radii.push_back(radius);
       ++inserted;
-      if (reuse != std::numeric_limits<std::uint32_t>::max()) {
-        parked.pop_back();
-        free_slots.push_back(park_slot_of[reuse]);
-        auto& pm = sim.particles();
-        const std::size_t i = index_of_id[reuse];
-        pm.position_m[i] = centre;
-        pm.velocity_m_s[i] = Vec3{};
-        pm.angular_velocity_rad_s[i] = Vec3{};
-        register_insert(reuse, pm.mass_kg[i]);
-        recycled.push_back(reuse);
-      } else {
-        const std::uint32_t id = sim.add_particle(centre, Vec3{}, radius, particle_material);
-        register_insert(id, sim.particles().mass_kg.back());
-      }
-    }
-    if (!recycled.empty()) {
-      sim.request_rebuild(false);
-      rebuild_pending = true;
+      const std::uint32_t id = sim.add_particle(centre, Vec3{}, radius, particle_material);
+      register_insert(id, sim.particles().mass_kg.back());
     }
   };
 
-  auto park = [&](std::size_t i) {
-    auto& p = sim.particles();
+  // A sphere that left the conveyor: discharged now (ledger, residence time, out of every measurement); deleted
+  // from the engine at the next flush, together with the others (one neighbour-list rebuild for all of them).
+  auto discharge = [&](std::size_t i) {
+    const auto& p = sim.particles();
     const std::uint32_t id = p.id[i];
     active[id] = 0;
     const double residence = sim.time_s() - entry_time[id];
@@ -605,19 +576,132 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     result.residence_time_sd_s += residence * residence;
     ++result.residence_count;
     result.ledger.record_discharge(p.mass_kg[i]);
-    std::size_t slot = 0;
-    if (!free_slots.empty()) {
-      slot = free_slots.back();
-      free_slots.pop_back();
-    } else {
-      slot = next_slot++;
-    }
-    park_slot_of[id] = slot;
-    parked.push_back(id);
-    p.position_m[i] = park_position(layout, slot);
-    p.velocity_m_s[i] = Vec3{};
-    p.angular_velocity_rad_s[i] = Vec3{};
+    to_remove.push_back(id);
   };
+  auto flush_removals = [&]() {
+    if (to_remove.empty()) return;
+    sim.remove_particles(to_remove);
+    to_remove.clear();
+  };
+
+  // --- pre-fill (full) -------------------------------------------------------------------------------------------
+  // Spheres on an FCC lattice of nearest-neighbour distance 2 r_max (1 + gap), each site jittered by at most
+  // gap·r_max (so no two spheres can touch), kept where the sphere lies in the tube (or the hopper column) and at
+  // least 1 % of its radius clear of every wall (screw, tube with its window, end plate, hopper). The conveying
+  // pitches (bins of one lead from the end of the feed section) are filled bottom-up, lowest sites first, until
+  // each bin holds its share of prefill_fill_level · ρ_b · V_free (to within half a sphere); the loosest gap of a
+  // short list that holds the fill is used. The feed section and the hopper below the factory's band get every
+  // site of a loose lattice (gap 0.1: solid fraction 0.74/1.1³ = 0.56 inside, about a poured bed's), i.e. the
+  // hopper is charged as a flood-fed screw's is.
+  auto prefill = [&]() {
+    const double rmax = c.particles.radius_max_m, rmin = c.particles.radius_min_m;
+    const double x_feed = c.tube_start_m + c.feed_length_m, x_end = c.tube_end_m;
+    const double w = 0.5 * c.hopper.width_m;
+    const double z_charge_top = hopper_base_z(c) + c.hopper.height_m - 5.0 * rmax;  // the factory's band starts here
+    struct Site {
+      Vec3 x;
+      double r = 0.0, mass = 0.0;
+    };
+    std::vector<WallContact> scratch;
+    auto clear_of_walls = [&](const Vec3& q, double radius) {
+      for (std::size_t wall = 0; wall < sim.wall_count(); ++wall) {
+        scratch.clear();
+        sim.wall(wall).find_contacts(q, radius, 0.05 * radius, scratch);
+        for (const WallContact& contact : scratch) {
+          if (contact.distance < 1.01 * radius) return false;
+        }
+      }
+      return true;
+    };
+    // Sites of one lattice in [x_lo, x_hi] (centres), inside the tube or (with hopper) the hopper column.
+    auto lattice = [&](double gap, double x_lo, double x_hi, bool hopper, std::uint64_t stream) {
+      std::mt19937_64 site_rng(c.seed * 0x9E3779B97F4A7C15ull + stream);
+      std::uniform_real_distribution<double> u(-1.0, 1.0);
+      const double a = 2.0 * rmax * (1.0 + gap), cube = a * std::sqrt(2.0);
+      const double jitter = gap * rmax / std::sqrt(3.0) * (1.0 - 1e-9);
+      const double z_hi = hopper ? z_charge_top : r_tube;
+      const double y_hi = r_tube;
+      const std::array<Vec3, 4> basis{Vec3{0, 0, 0}, Vec3{0.5, 0.5, 0}, Vec3{0.5, 0, 0.5}, Vec3{0, 0.5, 0.5}};
+      std::vector<Site> out;
+      const auto nx = static_cast<long>(std::ceil((x_hi - x_lo) / cube)) + 1;
+      const auto ny = static_cast<long>(std::ceil(2.0 * y_hi / cube)) + 1;
+      const auto nz = static_cast<long>(std::ceil((z_hi + r_tube) / cube)) + 1;
+      for (long iz = 0; iz < nz; ++iz) {
+        for (long iy = 0; iy < ny; ++iy) {
+          for (long ix = 0; ix < nx; ++ix) {
+            for (const Vec3& b : basis) {
+              Vec3 q{x_lo + (static_cast<double>(ix) + b.x) * cube, -y_hi + (static_cast<double>(iy) + b.y) * cube,
+                     -r_tube + (static_cast<double>(iz) + b.z) * cube};
+              q += Vec3{u(site_rng), u(site_rng), u(site_rng)} * jitter;  // always three draws: same sites per seed
+              const double radius = rmin + (rmax - rmin) * 0.5 * (1.0 + u(site_rng));
+              if (q.x < x_lo || q.x > x_hi) continue;
+              const bool in_tube = std::hypot(q.y, q.z) <= r_tube - 1.01 * radius;
+              const bool in_hopper = hopper && q.z > 0.0 && q.z <= z_charge_top && std::abs(q.y) <= w - 1.01 * radius;
+              if (!in_tube && !in_hopper) continue;
+              if (!clear_of_walls(q, radius)) continue;
+              out.push_back({q, radius, c.particles.material.density_kg_m3 * 4.0 / 3.0 * pi * radius * radius * radius});
+            }
+          }
+        }
+      }
+      return out;
+    };
+    // Conveying bins: one lead each from the end of the feed section (the last one may be shorter).
+    const auto nbins = static_cast<std::size_t>(std::ceil((x_end - x_feed) / lead(c) - 1e-9));
+    std::vector<double> target(nbins);
+    for (std::size_t k = 0; k < nbins; ++k) {
+      const double length = std::min(lead(c), x_end - (x_feed + static_cast<double>(k) * lead(c)));
+      target[k] = c.prefill_fill_level * c.bulk_density_kg_m3 * free_volume_per_pitch * length / lead(c);
+    }
+    auto bin_of = [&](const Site& site) {
+      return std::min(nbins - 1, static_cast<std::size_t>(std::floor((site.x.x - x_feed) / lead(c))));
+    };
+    std::vector<Site> chosen;
+    double best_fill = 0.0;
+    bool filled = false;
+    for (double gap : {0.10, 0.07, 0.05, 0.035, 0.025, 0.015, 0.01}) {
+      std::vector<Site> sites = lattice(gap, x_feed + rmax, x_end - rmax, false, 1);
+      std::stable_sort(sites.begin(), sites.end(), [](const Site& p1, const Site& p2) { return p1.x.z < p2.x.z; });
+      std::vector<double> mass(nbins, 0.0);
+      std::vector<Site> take;
+      for (const Site& site : sites) {
+        const std::size_t k = bin_of(site);
+        if (mass[k] + 0.5 * site.mass > target[k]) continue;  // this bin is full (to within half a sphere)
+        mass[k] += site.mass;
+        take.push_back(site);
+      }
+      double worst = std::numeric_limits<double>::infinity();
+      bool ok = true;
+      for (std::size_t k = 0; k < nbins; ++k) {
+        worst = std::min(worst, mass[k] / target[k] * c.prefill_fill_level);
+        if (mass[k] + 0.5 * 4.0 / 3.0 * pi * rmax * rmax * rmax * c.particles.material.density_kg_m3 < target[k]) ok = false;
+      }
+      best_fill = std::max(best_fill, worst);
+      if (ok) {
+        chosen = std::move(take);
+        result.prefill_gap_ratio = gap;
+        filled = true;
+        break;
+      }
+    }
+    if (!filled) {
+      throw InputError("conveyor case: prefill.fill_level", "fill ratio " + format_value(c.prefill_fill_level) +
+                                                               " does not fit the pre-fill lattice",
+                       "give at most " + format_value(best_fill) +
+                           " (reached by the densest lattice, spheres 1 % of a diameter apart, in every pitch)");
+    }
+    const std::vector<Site> charge = lattice(0.10, c.tube_start_m, x_feed - rmax, true, 2);
+    for (const std::vector<Site>* group : std::array<const std::vector<Site>*, 2>{&charge, &chosen}) {
+      for (const Site& site : *group) {
+        const std::uint32_t id = add_particle_clear_of_walls(sim, site.x, Vec3{}, site.r, particle_material);
+        register_insert(id, sim.particles().mass_kg.back());
+      }
+    }
+    result.prefill_count = charge.size() + chosen.size();
+    const auto section = axial_holdup_kg(sim.particles(), origin, axis, section_lo, section_hi - section_lo, 1, &active);
+    result.prefill_fill_ratio = section[0] / (c.bulk_density_kg_m3 * free_volume_per_pitch * section_pitches);
+  };
+  if (!periodic && !resuming && c.prefill_fill_level > 0.0) prefill();
 
   if (!periodic && !resuming) feed();  // the engine needs particles to choose its time step
   if (!resuming && sim.particles().size() == 0) {
@@ -629,7 +713,14 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
 
   // Window accumulators.
   double window_start = t0, window_flow = 0.0, window_torque = 0.0, window_time = 0.0;
-  double next_window = t0 + c.sample_interval_s, next_output = t0, next_feed = t0 + c.hopper.feed_interval_s;
+  // Full conveyor: the sample window is made a whole fraction of the revolution (the nearest one to the card's
+  // interval), so that the revolution-synchronous batches consist of whole windows.
+  const double revolution_s = 60.0 / c.speed_rpm;
+  const double sample_interval =
+      periodic ? c.sample_interval_s
+               : revolution_s / std::max(1.0, std::round(revolution_s / c.sample_interval_s));
+  result.sample_interval_s = sample_interval;
+  double next_window = t0 + sample_interval, next_output = t0, next_feed = t0 + c.hopper.feed_interval_s;
   std::size_t output_index = 0;
   double last_output_time = -std::numeric_limits<double>::infinity();
 
@@ -661,7 +752,6 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       w.field("next_feed", next_feed);
       w.field("output_index", static_cast<std::uint64_t>(output_index));
       w.field("last_output_time", last_output_time);
-      w.field("rebuild_pending", static_cast<std::int64_t>(rebuild_pending ? 1 : 0));
       w.field("residence_sum", result.residence_time_mean_s);
       w.field("residence_sum2", result.residence_time_sd_s);
       w.field("residence_count", result.residence_count);
@@ -677,10 +767,9 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       auto put_d = [](std::ostream& o, double v) { o << StateWriter::hex(v); };
       w.list("active", active, put_u);
       w.list("entry_time", entry_time, put_d);
-      w.list("parked", parked, put_u);
-      w.list("park_slot_of", park_slot_of, put_u);
-      w.list("free_slots", free_slots, put_u);
-      w.field("next_slot", static_cast<std::uint64_t>(next_slot));
+      w.field("prefill_count", static_cast<std::uint64_t>(result.prefill_count));
+      w.field("prefill_fill_ratio", result.prefill_fill_ratio);
+      w.field("prefill_gap_ratio", result.prefill_gap_ratio);
       for (const CrossingCounter* counter : {&discharge_sensor, &backflow_sensor}) {
         const CrossingCounter::State cs = counter->state();
         w.list("sensor_last", cs.last, [](std::ostream& o, const Vec3& v) {
@@ -723,7 +812,14 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     text << in.rdbuf();
     StateReader r(text.str(), path.string());
     r.expect(state_magic);
-    if (r.word() != std::to_string(state_version)) r.fail("unknown version");
+    const std::string version = r.word();
+    if (version == "1") {
+      throw IoError("conveyor restart state '" + path.string() +
+                    "' has format version 1 (discharged spheres parked on a lattice); this build deletes them and "
+                    "reads version " + std::to_string(state_version) +
+                    " only: rerun the case from the start (without --resume)");
+    }
+    if (version != std::to_string(state_version)) r.fail("unknown version '" + version + "'");
     r.expect("case");
     const std::string state_case = r.rest_of_line();
     if (state_case != (c.name.empty() ? std::string("-") : c.name)) {
@@ -748,8 +844,6 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     r.expect("output_index");
     output_index = r.count(big);
     last_output_time = r.real("last_output_time");
-    r.expect("rebuild_pending");
-    rebuild_pending = r.integer() != 0;
     result.residence_time_mean_s = r.real("residence_sum");
     result.residence_time_sd_s = r.real("residence_sum2");
     r.expect("residence_count");
@@ -780,19 +874,11 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     };
     read_u(active, "active");
     read_d(entry_time, "entry_time");
-    read_u(parked, "parked");
-    r.expect("park_slot_of");
-    park_slot_of.resize(r.count(big));
-    for (auto& x : park_slot_of) {
-      const std::string t = r.word();
-      char* end = nullptr;
-      const unsigned long long v = std::strtoull(t.c_str(), &end, 10);
-      if (t.empty() || end != t.c_str() + t.size()) r.fail("park slot '" + t + "' is not a count");
-      x = static_cast<std::size_t>(v);
-    }
-    read_u(free_slots, "free_slots");
-    r.expect("next_slot");
-    next_slot = r.count(big);
+    if (entry_time.size() != active.size()) r.fail("entry times and in-system flags differ in length");
+    r.expect("prefill_count");
+    result.prefill_count = r.count(big);
+    result.prefill_fill_ratio = r.real("prefill_fill_ratio");
+    result.prefill_gap_ratio = r.real("prefill_gap_ratio");
     for (CrossingCounter* counter : {&discharge_sensor, &backflow_sensor}) {
       CrossingCounter::State cs;
       r.expect("sensor_last");
@@ -826,8 +912,9 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       r.fail("its time " + format_value(time) + " s differs from the engine checkpoint's " +
              format_value(sim.time_s()) + " s (written by different runs)");
     }
-    if (active.size() < sim.particles().size()) r.fail("fewer particle flags than particles");
-    if (rebuild_pending) sim.request_rebuild(false);
+    for (std::uint32_t id : sim.particles().id) {
+      if (id >= active.size() || !active[id]) r.fail("particle id " + std::to_string(id) + " is not flagged in the system");
+    }
   };
   if (resuming) {
     load_state(control.resume_dir);
@@ -869,33 +956,17 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     next_output = t0 + c.output_interval_s;
   }
 
-  const double removal_x = c.tube_end_m + 2.0 * c.particles.radius_max_m + 0.005;
-  const double removal_z = -r_tube - 2.0 * c.particles.radius_max_m;
+  const double exit_x = removal_x(c), exit_z = removal_z(c);
   while (sim.time_s() < t_end - 1e-12) {
     sim.step();
-    rebuild_pending = false;
     ++result.steps;
     const double dt = sim.time_step_s();
-    auto& p = sim.particles();
+    const auto& p = sim.particles();
     if (!periodic) {
-      bool moved = false;
       for (std::size_t i = 0; i < p.size(); ++i) {
-        const std::uint32_t id = p.id[i];
-        if (!active[id]) {  // hold the parked spheres in place (gravity moves them by g dt² per step)
-          p.position_m[i] = park_position(layout, park_slot_of[id]);
-          p.velocity_m_s[i] = Vec3{};
-          p.angular_velocity_rad_s[i] = Vec3{};
-          continue;
-        }
+        if (!active[p.id[i]]) continue;  // discharged, waiting for the flush
         const Vec3& x = p.position_m[i];
-        if (x.x > removal_x || x.z < removal_z) {
-          park(i);
-          moved = true;
-        }
-      }
-      if (moved) {
-        sim.request_rebuild(false);
-        rebuild_pending = true;
+        if (x.x > exit_x || x.z < exit_z) discharge(i);
       }
     }
     discharge_sensor.update(p, &active);
@@ -938,7 +1009,8 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       result.samples.push_back(s);
       window_start = sim.time_s();
       window_flow = window_torque = window_time = 0.0;
-      next_window += c.sample_interval_s;
+      next_window += sample_interval;
+      flush_removals();
     }
     bool output_now = false;
     if (sim.time_s() >= next_output - 1e-12) {
@@ -947,16 +1019,17 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       output_now = true;
     }
     if (!periodic && sim.time_s() >= next_feed - 1e-12) {
+      flush_removals();  // the feed's new spheres make the engine rebuild its list anyway
       feed();
       next_feed += c.hopper.feed_interval_s;
     }
     if (output_now && control.checkpoint_every > 0 && (output_index - 1) % control.checkpoint_every == 0 &&
         sim.time_s() < t_end - 1e-12) {
+      flush_removals();  // the state file keeps no list of spheres waiting for deletion
       save_state(control.checkpoint_dir);
       // Continue from the checkpoint just written, exactly as a resumed run does (the engine rebuilds its
       // neighbour list on reading), so that an interrupted and resumed run repeats this one bit for bit.
       sim.read_checkpoint((std::filesystem::path(control.checkpoint_dir) / engine_file).string());
-      if (rebuild_pending) sim.request_rebuild(false);
       ++checkpoints_written;
       if (control.stop_after_checkpoints > 0 && checkpoints_written >= control.stop_after_checkpoints) {
         result.interrupted = true;
@@ -974,15 +1047,29 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     flow.push_back(s.mass_flow_kg_s);
     times.push_back(s.time_s);
   }
-  result.mass_flow = steady_state_mean(flow, times, c.batches, c.confidence);
+  // Full conveyor: the discharge pulsates once per revolution (the flight end passing the outlet), so batches are
+  // whole revolutions (cycle means, conveyor_statistics.hpp); the periodic slice has no such forcing at its
+  // flux average and keeps MSER-5 + batch means of the samples.
+  result.revolution_period_s = 60.0 / c.speed_rpm;
+  const double period = result.revolution_period_s;
+  result.mass_flow = periodic ? steady_state_mean(flow, times, c.batches, c.confidence)
+                              : cycle_steady_state_mean(flow, times, t0, period, c.batches, c.confidence);
   result.mass_flow_kg_s = result.mass_flow.estimate.mean;
   result.mass_flow_ci_kg_s = result.mass_flow.estimate.half_width;
   result.steady_start_s = result.mass_flow.steady_start_time_s;
   const std::size_t first = result.mass_flow.warmup_samples;
   auto steady = [&](auto member) {
+    SteadyValue out;
+    if (!periodic) {
+      std::vector<double> all;
+      for (const auto& sample : result.samples) all.push_back(member(sample));
+      const auto e = cycle_batch_means(all, times, t0, period, result.mass_flow.warmup_cycles, c.batches, c.confidence);
+      out.mean = e.mean;
+      out.ci_half_width = e.half_width;
+      return out;
+    }
     std::vector<double> v;
     for (std::size_t k = first; k < result.samples.size(); ++k) v.push_back(member(result.samples[k]));
-    SteadyValue out;
     if (v.size() >= 2) {
       const std::size_t k = v.size() >= 2 * c.batches ? c.batches : std::max<std::size_t>(2, v.size() / 2);
       const auto e = batch_means(v, k, c.confidence);

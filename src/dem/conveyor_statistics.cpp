@@ -114,4 +114,100 @@ SteadyStateEstimate steady_state_mean(const std::vector<double>& samples, const 
   return r;
 }
 
+std::vector<double> cycle_means(const std::vector<double>& values, const std::vector<double>& window_end_s,
+                                double first_window_start_s, double period_s, double* first_cycle_start_s) {
+  if (!(period_s > 0.0) || !std::isfinite(period_s)) {
+    throw InputError("cycle means", "period " + format_value(period_s) + " s", "give a positive, finite period");
+  }
+  if (values.size() != window_end_s.size()) {
+    throw InputError("cycle means", std::to_string(window_end_s.size()) + " window ends for " +
+                                        std::to_string(values.size()) + " values",
+                     "pass one window end per value");
+  }
+  std::vector<double> out;
+  if (first_cycle_start_s) *first_cycle_start_s = first_window_start_s;
+  if (values.empty()) return out;
+  double previous = first_window_start_s;
+  for (double t : window_end_s) {
+    if (!(t > previous)) {
+      throw InputError("cycle means", "window end " + format_value(t) + " s not after " + format_value(previous) + " s",
+                       "pass increasing window ends after the first window's start");
+    }
+    previous = t;
+  }
+  const double end = window_end_s.back();
+  const double span = end - first_window_start_s;
+  // Whole periods in the record; the tolerance keeps a record of exactly m periods (up to round-off) at m.
+  const auto m = static_cast<std::size_t>(std::floor(span / period_s * (1.0 + 1e-9) + 1e-9));
+  out.assign(m, 0.0);
+  if (m == 0) return out;
+  const double start = end - static_cast<double>(m) * period_s;
+  if (first_cycle_start_s) *first_cycle_start_s = start;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    double lo = k == 0 ? first_window_start_s : window_end_s[k - 1];
+    const double hi = window_end_s[k];
+    if (hi <= start) continue;
+    lo = std::max(lo, start);
+    // Spread the window over the cycles it overlaps (a window may straddle a cycle boundary).
+    auto j = static_cast<std::size_t>(std::floor((lo - start) / period_s));
+    while (j < m && lo < hi) {
+      const double cycle_end = start + static_cast<double>(j + 1) * period_s;
+      const double piece_end = j + 1 == m ? hi : std::min(hi, cycle_end);
+      out[j] += values[k] * (piece_end - lo);
+      lo = piece_end;
+      ++j;
+    }
+  }
+  for (double& v : out) v /= period_s;
+  return out;
+}
+
+namespace {
+// Batches of whole cycles over cycles[first..]: k = min(batches, kept), ⌊kept/k⌋ cycles each (the trailing ones).
+BatchMeansEstimate whole_cycle_batches(const std::vector<double>& cycles, std::size_t first, std::size_t batches,
+                                       double confidence) {
+  BatchMeansEstimate e;
+  e.confidence = confidence;
+  const std::size_t kept = cycles.size() > first ? cycles.size() - first : 0;
+  if (kept < 2) {
+    e.mean = kept == 1 ? cycles.back() : 0.0;
+    e.half_width = std::numeric_limits<double>::infinity();
+    e.standard_error = std::numeric_limits<double>::infinity();
+    e.batches = kept;
+    e.batch_size = kept;
+    e.samples_used = kept;
+    return e;
+  }
+  const std::size_t k = std::min(std::max<std::size_t>(batches, 2), kept);
+  const std::vector<double> tail(cycles.begin() + static_cast<std::ptrdiff_t>(first), cycles.end());
+  return batch_means(tail, k, confidence);
+}
+}  // namespace
+
+SteadyStateEstimate cycle_steady_state_mean(const std::vector<double>& values, const std::vector<double>& window_end_s,
+                                            double first_window_start_s, double period_s, std::size_t batches,
+                                            double confidence) {
+  SteadyStateEstimate r;
+  r.period_s = period_s;
+  double start = first_window_start_s;
+  const std::vector<double> cycles = cycle_means(values, window_end_s, first_window_start_s, period_s, &start);
+  r.cycles = cycles.size();
+  // MSER with batch size 1 on the cycle means (each already averages T/Δt samples); at most half the cycles go.
+  r.warmup_cycles = mser_truncation(cycles, 1);
+  r.steady_start_time_s = start + static_cast<double>(r.warmup_cycles) * period_s;
+  for (double t : window_end_s) {
+    if (t <= r.steady_start_time_s + 1e-9 * period_s) ++r.warmup_samples;
+  }
+  r.estimate = whole_cycle_batches(cycles, r.warmup_cycles, batches, confidence);
+  r.enough_data = r.cycles - r.warmup_cycles >= std::max<std::size_t>(batches, 2);
+  return r;
+}
+
+BatchMeansEstimate cycle_batch_means(const std::vector<double>& values, const std::vector<double>& window_end_s,
+                                     double first_window_start_s, double period_s, std::size_t first_cycle,
+                                     std::size_t batches, double confidence) {
+  const std::vector<double> cycles = cycle_means(values, window_end_s, first_window_start_s, period_s);
+  return whole_cycle_batches(cycles, first_cycle, batches, confidence);
+}
+
 }  // namespace auger::dem

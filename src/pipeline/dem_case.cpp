@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <limits>
 #include <mutex>
@@ -132,6 +133,12 @@ io::TableSpec make_case_spec() {
       .real("feed_interval_s", "s", 0.02, 1e-5, 100.0, "the factory tops up the hopper this often")
       .integer("max_per_feed", 400, 1, 1000000, "particles per top-up at most");
   root.table(h);
+  io::TableSpec pf("prefill", "pre-filled start of the full conveyor (docs/conveyor.md, \"Pre-filled start\")");
+  pf.real("fill_level", "", 0.0, 0.0, 2.0,
+          "fill ratio (holdup / (bulk density x free volume), as the run's fill_ratio) of the conveying pitches at "
+          "t = 0, placed bottom-up on a jittered lattice clear of flights, shaft and tube; the feed section and the "
+          "hopper are charged too. 0: empty start (the factory alone fills, ~3.6 s to steady flow in study_full)");
+  root.table(pf);
   io::TableSpec r("run", "duration, sampling and numerics");
   r.real("duration_s", "s", 2.0, 1e-6, 1e5, "simulated time")
       .real("sample_interval_s", "s", 0.01, 1e-6, 1e3, "time window of the flow samples")
@@ -402,6 +409,7 @@ DemCase load_dem_case(const std::filesystem::path& case_card, const CardOverride
   c.hopper.height_m = h.real("height_m");
   c.hopper.feed_interval_s = h.real("feed_interval_s");
   c.hopper.max_per_feed = static_cast<std::size_t>(h.integer("max_per_feed"));
+  c.prefill_fill_level = k.table("prefill").real("fill_level");
   const auto& r = k.table("run");
   c.duration_s = r.real("duration_s");
   c.sample_interval_s = r.real("sample_interval_s");
@@ -486,14 +494,25 @@ io::Json run_record_json(const dem::RunRecord& record, const dem::ConveyorResult
   for (double v : r.fill_ratio_per_pitch) fill.push_back(io::json_number(v));
   j["holdup_per_pitch_kg"] = holdup;
   j["fill_ratio_per_pitch"] = fill;
+  const bool cycles = r.mass_flow.period_s > 0.0;
   j["steady_state"] = {
-      {"method", "MSER-5 truncation (White 1997), then non-overlapping batch means with a Student-t interval"},
+      {"method", cycles ? "revolution-synchronous: means over whole screw revolutions, MSER truncation of the "
+                          "revolution means (White 1997, batch size 1), then batch means of whole revolutions with a "
+                          "Student-t interval"
+                        : "MSER-5 truncation (White 1997), then non-overlapping batch means with a Student-t interval"},
       {"warmup_samples", r.mass_flow.warmup_samples},
       {"steady_start_s", io::json_number(r.steady_start_s)},
       {"batches", r.mass_flow.estimate.batches},
       {"batch_size", r.mass_flow.estimate.batch_size},
+      {"batch_unit", cycles ? "revolutions" : "samples"},
+      {"revolution_period_s", io::json_number(r.revolution_period_s)},
+      {"revolutions", r.mass_flow.cycles},
+      {"warmup_revolutions", r.mass_flow.warmup_cycles},
       {"enough_data", r.mass_flow.enough_data},
       {"lag1_batch_correlation", io::json_number(r.mass_flow.estimate.lag1_batch_correlation)}};
+  j["prefill"] = {{"fill_ratio", io::json_number(r.prefill_fill_ratio)},
+                  {"spheres", r.prefill_count},
+                  {"lattice_gap_ratio", io::json_number(r.prefill_gap_ratio)}};
   j["mass_balance"] = {{"inserted_count", r.ledger.inserted_count()},
                        {"in_system_count", r.in_system_count},
                        {"discharged_count", r.ledger.discharged_count()},
@@ -638,6 +657,27 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
   return out;
 }
 
+namespace {
+// OpenMP threads of each sweep run: the user's OMP_NUM_THREADS (its first, outermost value) when set — `auger dem
+// sweep --threads N` sets it — otherwise the cores shared out among the parallel runs. (Each run's thread count
+// is set explicitly, because a std::thread does not inherit the caller's omp_set_num_threads.)
+int sweep_threads_per_run(int jobs) {
+  if (const char* env = std::getenv("OMP_NUM_THREADS")) {
+    const std::string text(env);
+    const std::string first = text.substr(0, text.find(','));
+    char* end = nullptr;
+    const long n = std::strtol(first.c_str(), &end, 10);
+    if (first.empty() || end != first.c_str() + first.size() || n < 1 || n > 4096) {
+      throw InputError("OMP_NUM_THREADS", "'" + text + "' is not a thread count",
+                       "set OMP_NUM_THREADS to a positive integer (or unset it)");
+    }
+    return static_cast<int>(n);
+  }
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return std::max(1, cores / std::max(1, jobs));
+}
+}  // namespace
+
 DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, const DemSweepOptions& options) {
   if (rpms.empty()) throw InputError("dem sweep", "no speed given", "give at least one speed");
   if (options.jobs < 1) throw InputError("--jobs", std::to_string(options.jobs), "give at least 1");
@@ -650,8 +690,7 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
   }
   DemSweepResult out;
   out.jobs = std::min<int>(options.jobs, static_cast<int>(rpms.size()));
-  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const int threads_per_run = std::max(1, cores / out.jobs);
+  const int threads_per_run = sweep_threads_per_run(out.jobs);
   if (!options.out_dir.empty()) {
     io::ensure_writable_directory(options.out_dir);
   }
@@ -783,7 +822,11 @@ io::Json sweep_json(const DemCase& c, const DemSweepResult& sweep) {
           {"overrides", overrides_text(c.overrides)},
           {"jobs", sweep.jobs},
           {"wall_time_s", io::json_number(sweep.wall_time_s)},
-          {"confidence_interval", "MSER-5 truncation, then batch means with a Student-t interval (run.json per speed)"},
+          {"confidence_interval", c.conveyor.mode == dem::ConveyorMode::full
+                                      ? "revolution-synchronous batch means (whole revolutions) with a Student-t "
+                                        "interval (run.json per speed)"
+                                      : "MSER-5 truncation, then batch means with a Student-t interval (run.json per "
+                                        "speed)"},
           {"rows", rows}};
 }
 

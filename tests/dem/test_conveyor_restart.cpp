@@ -1,7 +1,7 @@
 // Restart equivalence of a conveyor run: a run stopped at a checkpoint and resumed from it ends in the same state
 // as the uninterrupted run with the same checkpoints — every flow sample, the ledger, the residence times, the
 // step count and every particle position bit for bit (fixed thread count) — for the full conveyor (factory RNG,
-// parked and recycled spheres, sensors) and the periodic slice. A damaged or foreign state file is refused. What a
+// spheres discharged and deleted from the engine, sensors) and the periodic slice. A damaged or foreign state file is refused. What a
 // SIGKILL while a checkpoint is being written leaves behind (a half-filled staging directory beside the checkpoint
 // directory, auger/core/atomic_file.hpp) is ignored by the resume and removed; a disk that fills up while a later
 // checkpoint is written stops the run with an IoError and keeps the last good checkpoint, which resumes.
@@ -43,7 +43,7 @@ ConveyorCase tiny(ConveyorMode mode) {
   c.periodic_pitches = 1;
   c.fill_level = 0.3;
   c.particles.radius_min_m = 0.0045;
-  c.particles.radius_max_m = 0.005;  // a size range, so the recycled spheres' radii matter
+  c.particles.radius_max_m = 0.005;  // a size range, so the factory's radius draws are part of the state
   c.particles.material = Material{"coarse", 1000.0, 5e6, 0.3};
   c.contacts.wall_material = Material{"steel", 7800.0, 5e6, 0.3};
   c.contacts.particle_particle.friction = 0.5;
@@ -160,8 +160,11 @@ std::vector<std::string> leftovers_beside(const fs::path& dir) {
   return found;
 }
 
-void check_restart(ConveyorMode mode, std::size_t every, std::size_t stop_after, bool with_kill_leftover = false) {
-  const ConveyorCase c = tiny(mode);
+void check_restart(ConveyorMode mode, std::size_t every, std::size_t stop_after, bool with_kill_leftover = false,
+                   double prefill = 0.0) {
+  ConveyorCase c = tiny(mode);
+  c.prefill_fill_level = prefill;
+  if (prefill > 0.0) c.name += "_prefilled";
   const fs::path dir_a = scratch(c.name + "_a"), dir_b = scratch(c.name + "_b");
   ConveyorRunControl uninterrupted;
   uninterrupted.threads = 1;
@@ -202,8 +205,13 @@ void check_restart(ConveyorMode mode, std::size_t every, std::size_t stop_after,
 
 TEST(ConveyorRestart, FullConveyorResumedMidwayMatchesTheUninterruptedRunBitForBit) {
   // Checkpoints every 8 output steps (0.32 s); stopped after the second (0.64 s), when spheres have been
-  // discharged, parked and fed again.
+  // discharged, deleted from the engine and fed again.
   check_restart(ConveyorMode::full, 8, 2);
+}
+
+TEST(ConveyorRestart, PrefilledFullConveyorResumedMidwayMatchesTheUninterruptedRunBitForBit) {
+  // The pre-filled start discharges from the first revolution on: many deletions before the checkpoint.
+  check_restart(ConveyorMode::full, 8, 2, false, 0.6);
 }
 
 TEST(ConveyorRestart, PeriodicSliceResumedMidwayMatchesTheUninterruptedRunBitForBit) {
@@ -295,6 +303,16 @@ TEST(ConveyorRestart, DamagedOrForeignStateIsRefused) {
   const auto size = fs::file_size(state);
   fs::resize_file(state, size / 2);
   EXPECT_THROW(run_conveyor(c, {}, resume), auger::IoError);
+  // A version-1 state (the parking lattice) is refused with the reason and what to do.
+  std::ofstream(state) << "auger-conveyor-state 1\ncase tiny_periodic\n";
+  try {
+    run_conveyor(c, {}, resume);
+    ADD_FAILURE() << "a version-1 state was accepted";
+  } catch (const auger::IoError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("version 1"), std::string::npos) << what;
+    EXPECT_NE(what.find("rerun"), std::string::npos) << what;
+  }
   // No state at all.
   fs::remove(state);
   EXPECT_THROW(run_conveyor(c, {}, resume), auger::IoError);

@@ -85,3 +85,97 @@ TEST(ConveyorStatistics, BatchMeansIntervalCoversTheMeanAtTheNominalRate) {
   const double expected = 0.05 / 0.4 / std::sqrt(2000.0) * 2.262157 * 0.9727;
   EXPECT_NEAR(width_sum / seeds, expected, 0.1 * expected);
 }
+
+TEST(ConveyorStatistics, CycleMeansCancelAPeriodicSignalExactly) {
+  // Windows of 0.02 s, period 0.6 s (30 windows, 100 r/min): a signal that repeats every 30 windows (any shape,
+  // here a sharp once-per-cycle pulse as at the discharge) plus a constant has cycle means equal to the constant
+  // plus the pulse's cycle average, exactly (round-off only), wherever the record starts.
+  const double dt = 0.02, period = 0.6;
+  std::vector<double> values, ends;
+  const double t0 = 0.013;  // the record starts mid-cycle
+  for (int k = 0; k < 317; ++k) {
+    ends.push_back(t0 + dt * (k + 1));
+    values.push_back(0.8 + ((k + 7) % 30 == 0 ? 9.0 : 0.0) - 0.1 * ((k + 7) % 30 < 10));
+  }
+  double first = 0.0;
+  const auto m = cycle_means(values, ends, t0, period, &first);
+  ASSERT_EQ(m.size(), 10u);  // 317 windows = 10 whole cycles + 17 windows
+  EXPECT_NEAR(first, ends.back() - 10 * period, 1e-12);
+  const double expected = 0.8 + 9.0 / 30.0 - 0.1 * 10.0 / 30.0;
+  for (double v : m) EXPECT_NEAR(v, expected, 1e-12);
+  // A period that is not a whole number of windows (80 r/min: 0.75 s = 37.5 windows): the straddling windows
+  // are split by their overlap, so a constant stays exact and the total mass (Σ value·Δt over the cycles'
+  // span) is conserved to round-off.
+  std::vector<double> flat(values.size(), 0.37);
+  for (double v : cycle_means(flat, ends, t0, 0.75)) EXPECT_NEAR(v, 0.37, 1e-12);
+  const auto m75 = cycle_means(values, ends, t0, 0.75, &first);
+  double integral = 0.0;
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const double lo = std::max(k == 0 ? t0 : ends[k - 1], first), hi = ends[k];
+    if (hi > lo) integral += values[k] * (hi - lo);
+  }
+  double cycle_sum = 0.0;
+  for (double v : m75) cycle_sum += v * 0.75;
+  EXPECT_NEAR(cycle_sum, integral, 1e-12 * integral);
+  EXPECT_THROW(cycle_means(values, ends, t0, 0.0), auger::InputError);
+  EXPECT_THROW(cycle_means(values, {0.1, 0.2}, t0, 0.6), auger::InputError);
+}
+
+TEST(ConveyorStatistics, RevolutionBatchesGiveAnHonestIntervalUnderAStrongPulsation) {
+  // μ + A·pulse(t mod T) + AR(1) noise, A = 10 σ_noise, T = 30 windows (100 r/min at 0.02 s; the driver makes
+  // the window divide the revolution): 49 revolutions. Batches of whole revolutions cancel the pulsation, so the
+  // 95 % interval must cover μ at about the nominal rate (400 seeds, binomial sd 1.1 %: accept [0.91, 0.985]) with
+  // a lag-1 batch correlation near its independent value on average. Batches of 14 windows (0.28 s, shorter than
+  // the revolution: the 5.5 s study_full run's batches) carry the phase of the pulse instead: consecutive batch
+  // means nearly alternate (30/14 = 2.1 batches per revolution), the lag-1 correlation is strongly negative.
+  std::mt19937_64 rng(99);
+  const double dt = 0.02, period = 0.6, mu = 0.88, amplitude = 0.5;
+  const std::size_t n = 1480;
+  int covered = 0;
+  double lag_cycles = 0.0, lag_samples = 0.0;
+  const int seeds = 400;
+  for (int s = 0; s < seeds; ++s) {
+    auto x = ar1(n, mu, 0.6, 0.05, rng);
+    std::vector<double> ends(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      ends[k] = dt * static_cast<double>(k + 1);
+      const double phase = std::fmod(ends[k] - 0.5 * dt, period) / period;
+      x[k] += amplitude * (phase < 0.2 ? 4.0 : -1.0);  // zero cycle mean: 0.2·4 − 0.8·1
+    }
+    const auto e = cycle_steady_state_mean(x, ends, 0.0, period, 10, 0.95);
+    EXPECT_EQ(e.cycles, 49u);  // 29.6 s of record
+    if (std::abs(e.estimate.mean - mu) <= e.estimate.half_width) ++covered;
+    lag_cycles += e.estimate.lag1_batch_correlation;
+    const std::vector<double> last(x.end() - 140, x.end());
+    lag_samples += batch_means(last, 10, 0.95).lag1_batch_correlation;
+  }
+  const double coverage = static_cast<double>(covered) / seeds;
+  EXPECT_GE(coverage, 0.91);
+  EXPECT_LE(coverage, 0.985);
+  // E[r1] of k = 10 independent batch means is about −1/k = −0.1 (sd of r1 ~ 1/√k, so its mean over 400 seeds
+  // is within ±0.05); the sub-revolution batches sit far below it.
+  EXPECT_NEAR(lag_cycles / seeds, -0.1, 0.08);
+  EXPECT_LT(lag_samples / seeds, -0.3);
+}
+
+TEST(ConveyorStatistics, RevolutionMserCutsTheStartUpRevolutions) {
+  // Revolution means rising as 1 − 0.6·0.5^j (the empty start of a conveyor) under noise 0.01: MSER on the
+  // cycle series must drop the first revolutions (the rise is 0.6, 0.3, 0.15, ... ≫ noise) and start the
+  // steady window where the deficit is within a few noise sd.
+  std::mt19937_64 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  const double dt = 0.02, period = 0.6;
+  std::vector<double> x, ends;
+  for (int k = 0; k < 30 * 12; ++k) {
+    ends.push_back(dt * (k + 1));
+    x.push_back(1.0 - 0.6 * std::pow(0.5, k / 30) + noise(rng));
+  }
+  const auto e = cycle_steady_state_mean(x, ends, 0.0, period, 5, 0.95);
+  ASSERT_EQ(e.cycles, 12u);
+  EXPECT_GE(e.warmup_cycles, 3u);  // deficits 0.6, 0.3, 0.15 go
+  EXPECT_LE(e.warmup_cycles, 6u);
+  EXPECT_NEAR(e.steady_start_time_s, e.warmup_cycles * period, 1e-9);
+  EXPECT_EQ(e.warmup_samples, 30 * e.warmup_cycles);
+  EXPECT_NEAR(e.estimate.mean, 1.0, 0.02);
+  EXPECT_TRUE(e.enough_data);
+}

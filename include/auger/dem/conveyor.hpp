@@ -8,12 +8,16 @@
 // Measured per time window: mass flow (sensor crossings per direction), holdup and fill ratio per pitch, mass-
 // weighted mean axial velocity, back-flow through the clearance annulus, screw torque and power; per particle the
 // residence time; at every output step the mass balance inserted = in system + discharged (exact). Steady means
-// use MSER-5 truncation and batch means (conveyor_statistics.hpp).
+// (conveyor_statistics.hpp): the periodic slice uses MSER-5 truncation and batch means of the samples; the full
+// conveyor, whose discharge pulsates once per revolution, uses revolution-synchronous cycle means (MSER on the
+// per-revolution means, batches of whole revolutions).
 //
 // Conventions: the screw axis is +x through the origin (x = 0 is the start of the flight), gravity −z, the hopper
-// opening is on top (+z). Particles that leave the system are parked on a lattice beyond the discharge end (the
-// engine cannot delete particles) and are reused by the factory; parked particles count as discharged and are
-// excluded from every measurement.
+// opening is on top (+z). A particle that leaves the system (past the discharge end or below the tube) counts as
+// discharged at once and is deleted from the engine (Simulation::remove_particles) at the next sample window,
+// feed or checkpoint; until then it is excluded from every measurement. The full conveyor can start pre-filled
+// (ConveyorCase::prefill_fill_level): the conveying pitches at a given fill, the feed section and the hopper
+// charged.
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -66,6 +70,11 @@ struct ConveyorCase {
   HopperSpec hopper;
   int periodic_pitches = 1;      ///< periodic mode: domain length = pitches × lead
   double fill_level = 0.4;       ///< periodic mode: bulk volume (mass / ρ_bulk) / free volume between flights
+  /// Full mode: at t = 0 the conveying pitches [tube_start + feed_length, tube_end] hold spheres at this fill
+  /// ratio (holdup / (ρ_bulk · free volume), the quantity FlowSample::fill_ratio measures), placed bottom-up on a
+  /// jittered FCC lattice clear of flights, shaft, tube and each other, and the feed section and the hopper are
+  /// charged with the same lattice up to the factory's band. 0: the empty start (the factory alone fills).
+  double prefill_fill_level = 0.0;
   ParticleSpec particles;
   ContactSpec contacts;
   double bulk_density_kg_m3 = 500.13;  ///< of the bulk (from the fill-and-scrape calibration): fill ratio = holdup / (ρ_b V_free)
@@ -93,7 +102,7 @@ struct FlowSample {
   double drive_power_w = 0.0;         ///< −load torque · ω (power the drive delivers)
   double kinetic_energy_j = 0.0;      ///< translational + rotational, of the particles in the system, at the window end
   std::int64_t contact_count = 0;     ///< particle–particle and particle–wall contacts with a force, at the window end
-  std::int64_t particle_count = 0;    ///< particles in the system (parked ones excluded), at the window end
+  std::int64_t particle_count = 0;    ///< particles in the system (discharged ones excluded), at the window end
   /// Overlap δ/r of the contacts between spheres and of spheres with the screw and the tube, at the window end
   /// (r of the smaller sphere; geometric overlap of the centres, a JKR neck included): mean and largest.
   double mean_overlap_ratio = 0.0;
@@ -126,7 +135,12 @@ struct ConveyorResult {
   std::size_t steps = 0;
   double simulated_time_s = 0.0;
   double achieved_fill_level = 0.0;    ///< periodic: inserted bulk volume / free volume
-  std::size_t particles_total = 0;     ///< particles created (active + parked)
+  std::size_t particles_total = 0;     ///< particles in the engine at the end (in the system + discharged, not yet deleted)
+  std::size_t prefill_count = 0;       ///< spheres placed by the pre-fill (0 without)
+  double prefill_fill_ratio = 0.0;     ///< fill ratio of the conveying section right after the pre-fill
+  double prefill_gap_ratio = 0.0;      ///< lattice gap of the pre-fill: nearest-neighbour distance / (2 r_max) − 1
+  double revolution_period_s = 0.0;    ///< 60/|n|: the cycle of the full conveyor's steady-state batches
+  double sample_interval_s = 0.0;      ///< window used: the card's (periodic) or revolution / round(revolution / card's)
   bool interrupted = false;            ///< stopped after ConveyorRunControl::stop_after_checkpoints (no analysis)
   double resumed_at_s = -1.0;          ///< time of the checkpoint the run continued from (-1: a fresh run)
   double mean_overlap_ratio = 0.0;     ///< mean over the steady samples of the sample's mean overlap δ/r
@@ -163,8 +177,8 @@ struct ConveyorObserver {
 struct ConveyorRunControl {
   int threads = 0;                         ///< OpenMP threads of this run (0: the default)
   /// Write a restart checkpoint every n-th output step (0: never) into checkpoint_dir: the engine's checkpoint
-  /// engine.ckpt plus conveyor.state (screw time, window accumulators, sensors, ledger, factory RNG, parked
-  /// particles, samples so far). The run then continues from the checkpoint it has just written (the engine
+  /// engine.ckpt plus conveyor.state (screw time, window accumulators, sensors, ledger, factory RNG, in-system
+  /// flags, samples so far; format version 2). The run then continues from the checkpoint it has just written (the engine
   /// rebuilds its neighbour list on reading), so a run resumed from any of its checkpoints repeats the rest of
   /// it bit for bit at a fixed thread count.
   std::size_t checkpoint_every = 0;

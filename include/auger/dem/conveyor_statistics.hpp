@@ -10,6 +10,15 @@
 //   x̄ ± t_{k−1, 1−α/2} · s_b / √k,   s_b² the sample variance of the batch means
 // (Law, Simulation Modeling and Analysis, 5th ed., §9.5.3). The batches must be much longer than the signal's
 // correlation time; `lag1_batch_correlation` reports the lag-1 correlation of the batch means as a check.
+//
+// Periodic forcing. A signal with a deterministic period T (the full conveyor's discharge pulsates once per screw
+// revolution as the flight end passes the outlet) violates that assumption whenever a batch is not a whole number
+// of periods: the batch means then carry the phase of the cycle and are negatively correlated. The cycle-
+// synchronous variant averages the signal over whole periods first (cycle means over [t_end − (j+1)T, t_end − jT],
+// anchored at the end of the record, each sample window weighted by its overlap with the cycle), truncates the
+// cycle-mean series by MSER with batch size 1 (each cycle mean is already a batch of T/Δt samples), and forms the
+// batches from whole cycles (k = min(batches, cycles kept), ⌊kept/k⌋ cycles each; the t interval has k − 1
+// degrees of freedom). The periodic component then cancels exactly in every batch mean.
 #include <cstddef>
 #include <vector>
 
@@ -42,15 +51,42 @@ BatchMeansEstimate batch_means(const std::vector<double>& samples, std::size_t b
                                double confidence = 0.95);
 
 struct SteadyStateEstimate {
-  std::size_t warmup_samples = 0;  ///< MSER-5 truncation point
-  double steady_start_time_s = 0.0;  ///< time of the first sample kept (when times are given)
+  std::size_t warmup_samples = 0;  ///< MSER-5 truncation point (cycle mode: samples whose window ends before the start)
+  double steady_start_time_s = 0.0;  ///< time of the first sample kept (cycle mode: start of the first cycle kept)
   BatchMeansEstimate estimate;     ///< batch means over the samples after the truncation point
-  bool enough_data = false;        ///< at least 2 samples per batch remain after truncation
+  bool enough_data = false;        ///< at least 2 samples per batch remain after truncation (cycle mode: >= batches cycles)
+  /// Cycle mode only (period_s > 0): the period, the whole cycles in the record, those cut as warm-up, and the
+  /// cycles per batch (estimate.batch_size then counts cycles too).
+  double period_s = 0.0;
+  std::size_t cycles = 0;
+  std::size_t warmup_cycles = 0;
 };
 /// MSER-5 truncation then batch means of the rest. `times_s` (optional, same length) only labels the start.
 /// With too few samples after truncation, `enough_data` is false and the estimate uses what remains (when at
 /// least 2 samples) or is NaN-free zero with half width infinity.
 SteadyStateEstimate steady_state_mean(const std::vector<double>& samples, const std::vector<double>& times_s = {},
                                       std::size_t batches = 10, double confidence = 0.95);
+
+/// Whole-period means of a piecewise-constant signal: sample k is the mean over (window_end_s[k−1],
+/// window_end_s[k]] (the first over (first_window_start_s, window_end_s[0]]). Cycles are anchored at the last
+/// window end t_e: cycle j (in time order) covers [t_e − (m−j)·T, t_e − (m−j−1)·T], m = the number of whole
+/// periods in the record. Each cycle mean is Σ_k overlap_k·value_k / T. Returns the means in time order and,
+/// in `first_cycle_start_s` (optional), the start of the first cycle. Throws InputError for period <= 0,
+/// unsorted times or mismatched sizes.
+std::vector<double> cycle_means(const std::vector<double>& values, const std::vector<double>& window_end_s,
+                                double first_window_start_s, double period_s, double* first_cycle_start_s = nullptr);
+
+/// Cycle-synchronous steady state (see the header comment): cycle means of period `period_s`, MSER truncation
+/// of the cycle series (batch size 1, at most half of it), then batch means over whole cycles. `warmup_samples`
+/// counts the samples whose window ends at or before the steady start. With fewer than 2 cycles after the
+/// truncation the estimate is the one cycle's mean (or 0) with an infinite half width and enough_data false.
+SteadyStateEstimate cycle_steady_state_mean(const std::vector<double>& values, const std::vector<double>& window_end_s,
+                                            double first_window_start_s, double period_s, std::size_t batches = 10,
+                                            double confidence = 0.95);
+/// Batch means over whole cycles [first_cycle, cycles) of `values` (cycle mode, same cycles as above): the other
+/// steady quantities of a run with the truncation of the mass flow. Infinite half width with < 2 cycles.
+BatchMeansEstimate cycle_batch_means(const std::vector<double>& values, const std::vector<double>& window_end_s,
+                                     double first_window_start_s, double period_s, std::size_t first_cycle,
+                                     std::size_t batches = 10, double confidence = 0.95);
 
 }  // namespace auger::dem
