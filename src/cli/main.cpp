@@ -17,7 +17,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version end with 0; every other parse error (unknown option, value out of range, missing
+    // argument) is bad usage: 2, as the typed InputError below, whatever CLI11's own code for it is.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const auger::InputError& e) {
     std::cerr << "auger: error: " << e.what() << "\n";
     return 2;

@@ -297,7 +297,7 @@ TriangleMesh conveyor_static_mesh(const ConveyorCase& c) {
 
 OverlapStatistics conveyor_overlaps(const ParticleArrays& p, const std::vector<unsigned char>& active_by_id,
                                     const HelicoidScrew& screw, double tube_radius_m, double tube_start_m,
-                                    double tube_end_m, double period_x_m) {
+                                    double tube_end_m, double period_x_m, const ShellCylinderWall* shell) {
   OverlapStatistics out;
   double sum = 0.0;
   auto add = [&](double overlap, double radius) {
@@ -367,7 +367,12 @@ OverlapStatistics conveyor_overlaps(const ParticleArrays& p, const std::vector<u
     const Vec3& x = p.position_m[i];
     const double r = p.radius_m[i];
     add(r - screw.closest_point(x).signed_distance, r);
-    if (tube_radius_m > 0.0 && x.x >= tube_start_m && x.x <= tube_end_m) {
+    if (shell != nullptr) {
+      // The wall itself: a sphere passing through the inlet window (from the hopper into the tube) touches nothing.
+      double distance = 0.0;
+      shell->closest_point(x, distance);
+      add(r - distance, r);
+    } else if (tube_radius_m > 0.0 && x.x >= tube_start_m && x.x <= tube_end_m) {
       // Two-sided shell: touched from inside or outside; spheres in the hopper above the tube do not touch it.
       add(r - std::abs(std::hypot(x.y, x.z) - tube_radius_m), r);
     }
@@ -417,6 +422,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   // Section in which holdup, fill ratio and axial velocity are measured.
   double section_lo = 0.0, section_hi = 0.0, bins_start = 0.0;
   std::size_t bins = 0;
+  const ShellCylinderWall* tube_shell = nullptr;  // the full conveyor's tube (the overlap statistic reads its surface)
   if (periodic) {
     sim.add_wall(std::make_unique<CylinderWall>(origin, axis, r_tube, screw_geometry.flight_start_m,
                                                 screw_geometry.flight_end_m, true, wall_material));
@@ -429,6 +435,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
                                                     c.tube_end_m, wall_material);
     const double half_angle = std::asin(std::min(1.0, 0.5 * c.hopper.width_m / r_tube));
     tube->set_window(c.tube_start_m, c.tube_start_m + c.feed_length_m, half_angle);
+    tube_shell = tube.get();  // owned by the engine from here on
     sim.add_wall(std::move(tube));
     const double z0 = hopper_base_z(c), h = c.hopper.height_m, w = 0.5 * c.hopper.width_m;
     const double plate_lo = -r_tube - 0.002, plate_hi = z0 + h;
@@ -1003,7 +1010,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       s.contact_count = static_cast<std::int64_t>(sim.active_contacts());
       const OverlapStatistics overlaps =
           conveyor_overlaps(p, active, *screw, r_tube, periodic ? -inf_length : c.tube_start_m,
-                            periodic ? inf_length : c.tube_end_m, periodic ? periodic_length(c) : 0.0);
+                            periodic ? inf_length : c.tube_end_m, periodic ? periodic_length(c) : 0.0, tube_shell);
       s.mean_overlap_ratio = overlaps.mean_ratio;
       s.max_overlap_ratio = overlaps.max_ratio;
       result.samples.push_back(s);

@@ -1,6 +1,8 @@
 // End-to-end `auger dem`: help, a tiny periodic run (text and JSON), bad cards and options with exit code 2.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 #include <nlohmann/json.hpp>
 
 #include "cli_runner.hpp"
@@ -126,4 +128,20 @@ TEST(DemCli, CheckpointAndResumeGiveTheUninterruptedRecord) {
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(slurp(a / "run.csv"), slurp(b / "run.csv"));
   EXPECT_EQ(slurp(a / "samples.csv"), slurp(b / "samples.csv"));
+}
+
+TEST(DemCli, SweepRefusesAnOmpNumThreadsThatIsNotACount) {
+  // The sweep gives every run OMP_NUM_THREADS threads when it is set; a value that is not a count is refused with
+  // the variable named, before any run starts (the child inherits this process's environment).
+  const auto dir = scratch_dir("dem_sweep_bad_threads");
+  ASSERT_EQ(::setenv("OMP_NUM_THREADS", "two", 1), 0);
+  const auto r = run_auger("dem sweep " + cases + "tiny_periodic.toml --rpm 80 --out " + dir.string());
+  ::unsetenv("OMP_NUM_THREADS");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("OMP_NUM_THREADS"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("two"), std::string::npos) << r.err;
+  // A thread count out of range is a usage error (exit 2, as every bad input; CLI11's own code would be 105).
+  const auto range = run_auger("dem sweep " + cases + "tiny_periodic.toml --rpm 80 --threads -1 --out " + dir.string());
+  EXPECT_EQ(range.exit_code, 2) << range.err;
+  EXPECT_NE(range.err.find("--threads"), std::string::npos) << range.err;
 }

@@ -32,6 +32,8 @@
 
 namespace auger::dem {
 
+class ShellCylinderWall;  // auger/dem/conveyor_walls.hpp
+
 enum class ConveyorMode { periodic, full };
 
 /// Spheres of one material with radii uniform in [radius_min, radius_max].
@@ -149,7 +151,9 @@ struct ConveyorResult {
 
 /// Overlaps δ/r of touching spheres (r of the smaller one) and of spheres with the screw and with a two-sided tube shell of
 /// radius `tube_radius_m` about the x axis (0: no tube), among the particles with active_by_id[id] != 0; x wraps
-/// with period `period_x_m` > 0. Returns {mean, max, contacts}; {0, 0, 0} without contacts.
+/// with period `period_x_m` > 0. With `shell` (the full conveyor's tube wall) the tube term is r − the distance to
+/// that wall's surface, so its inlet window (no surface) and its rim count as the engine sees them; without it,
+/// r − |ρ − R| for x in [tube_start_m, tube_end_m]. Returns {mean, max, contacts}; {0, 0, 0} without contacts.
 struct OverlapStatistics {
   double mean_ratio = 0.0;
   double max_ratio = 0.0;
@@ -157,7 +161,7 @@ struct OverlapStatistics {
 };
 OverlapStatistics conveyor_overlaps(const ParticleArrays& particles, const std::vector<unsigned char>& active_by_id,
                                     const HelicoidScrew& screw, double tube_radius_m, double tube_start_m,
-                                    double tube_end_m, double period_x_m);
+                                    double tube_end_m, double period_x_m, const ShellCylinderWall* shell = nullptr);
 
 /// What the driver shows its observer at every output step.
 struct ConveyorFrame {
