@@ -67,7 +67,7 @@ std::vector<std::pair<std::string, double>> parse_settings(const std::vector<std
 }
 
 struct ReducedCliOptions {
-  std::string card, rpm = "60:140:20", chart, truth, contacts, out_card, out_dir;
+  std::string card, rpm = "60:140:20", chart, parity_chart, truth, contacts, out_card, out_dir;
   std::vector<std::string> sets, steps, closures, provenance;
   std::string observe = "flow,fill,velocity,backflow", hold_out;
   double flow_sd_kg_s = 0.005, fill_sd = 0.01;
@@ -396,6 +396,21 @@ void run_fit(const ReducedCliOptions& o) {
                  " r/min): " + fmt(100 * error) + " %";
   }
 
+  // The same prediction for the fitted rows (their residuals; the parity chart's points).
+  io::Json fitted_json = io::Json::array();
+  std::vector<double> fitted_dem, fitted_predicted;
+  for (std::size_t k = 0; k < dem.rows.size(); ++k) {
+    const auto& ob = dem.rows[k];
+    std::vector<std::pair<std::string, double>> settings;
+    for (std::size_t j = 0; j < contact_names.size(); ++j) settings.emplace_back(contact_names[j], ob.contact_parameters[j]);
+    const double predicted = reduced::predict_steady_mass_flow(calib::resolve_card_parameters(card, settings), ob.speed_rpm);
+    fitted_dem.push_back(ob.mass_flow_kg_s);
+    fitted_predicted.push_back(predicted);
+    fitted_json.push_back({{"row", fitted_rows[k]}, {"rpm", ob.speed_rpm}, {"dem_mass_flow_kg_s", ob.mass_flow_kg_s},
+                           {"predicted_mass_flow_kg_s", predicted},
+                           {"relative_error", (predicted - ob.mass_flow_kg_s) / ob.mass_flow_kg_s}});
+  }
+
   card.provenance.source = o.truth;
   card.provenance.method = "auger reduced fit: calibrate_reduced_model (weighted nonlinear least squares on the steady "
                            "state), closures";
@@ -470,6 +485,22 @@ void run_fit(const ReducedCliOptions& o) {
     if (!held_points.x.empty()) chart.series.push_back(held_points);
     io::render_png(chart, o.chart);
   }
+  if (!o.parity_chart.empty()) {
+    // Predicted against DEM for every row, fitted and held out apart (equal axes draw the line y = x).
+    if (!io::chart_renderer_available())
+      throw IoError("charts need gnuplot, which is not installed (fix: apt-get install gnuplot-nox, or drop --parity-chart)");
+    io::XYChart parity{"Reduced model against the DEM truth (steady mass flow)", "DEM mass flow (kg/s)",
+                       "reduced-model mass flow (kg/s)", {}, {}, true};
+    io::Series fit_points{"DEM runs in the fit", fitted_dem, fitted_predicted, {}, io::SeriesStyle::Points};
+    io::Series held_points{"DEM runs held out", {}, {}, {}, io::SeriesStyle::Points};
+    for (const auto& h : held) {
+      held_points.x.push_back(h["dem_mass_flow_kg_s"].get<double>());
+      held_points.y.push_back(h["predicted_mass_flow_kg_s"].get<double>());
+    }
+    parity.series.push_back(fit_points);
+    if (!held_points.x.empty()) parity.series.push_back(held_points);
+    io::render_png(parity, o.parity_chart);
+  }
   io::Json coefs = io::Json::array();
   for (const auto& c : result.coefficients)
     coefs.push_back({{"name", c.name}, {"estimate", c.estimate}, {"std_error", c.std_error}, {"ci", {c.ci_low, c.ci_high}},
@@ -479,7 +510,7 @@ void run_fit(const ReducedCliOptions& o) {
   emit(o.output, text,
        io::Json{{"coefficients", coefs}, {"condition_number", result.condition_number}, {"rss", result.rss},
                 {"degrees_of_freedom", result.degrees_of_freedom}, {"converged", result.converged},
-                {"findings", result.findings}, {"card", o.out_card}, {"held_out", held},
+                {"findings", result.findings}, {"card", o.out_card}, {"fitted", fitted_json}, {"held_out", held},
                 {"held_out_max_abs_relative_error", held.empty() ? io::Json(nullptr) : io::Json(max_abs_error)}});
 }
 
@@ -534,6 +565,9 @@ const CommandRegistrar reg(40, [](CLI::App& app) {
     cmd->add_option("--hold-out", o->hold_out, "1-based data rows kept out of the fit; their prediction error is reported");
     cmd->add_option("--provenance", o->provenance, "KEY=VALUE recorded in the card (code_version, code_commit, dem_cases, date, source)");
     cmd->add_option("--chart", o->chart, "draw mass flow vs speed to this PNG: DEM points with CIs, model curve per contact point");
+    cmd->add_option("--parity-chart", o->parity_chart,
+                    "draw reduced-model against DEM mass flow (every row, fitted and held out, line y = x) to this PNG; "
+                    "the points are the JSON's fitted and held_out arrays");
     cmd->add_option("--format", o->output.format, "report format")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
     cmd->callback([o] { run_fit(*o); });
   }

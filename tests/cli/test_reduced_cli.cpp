@@ -128,13 +128,21 @@ TEST(ReducedCli, FitWithAContactClosureHoldsOutRunsAndTakesTheContactAsInput) {
   write_text(d / "truth.csv", csv);
   const auto r = run_auger("reduced fit " + (d / "truth.csv").string() + " --out " + (d / "card.toml").string() +
                            " --closure volumetric_efficiency:friction_pp --observe flow --hold-out 5 "
-                           "--provenance code_commit=abc123 --chart " + (d / "fit.png").string() + " --format json");
+                           "--provenance code_commit=abc123 --chart " + (d / "fit.png").string() + " --parity-chart " +
+                           (d / "parity.png").string() + " --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = auger::io::Json::parse(r.out);
   ASSERT_EQ(j["held_out"].size(), 1u);
   EXPECT_EQ(j["held_out"][0]["row"].get<int>(), 5);
   EXPECT_LT(j["held_out_max_abs_relative_error"].get<double>(), 1e-4);
   EXPECT_TRUE(std::filesystem::exists(d / "fit.png"));
+  EXPECT_TRUE(std::filesystem::exists(d / "parity.png"));
+  // The fitted rows' predictions (the parity chart's points): 8 of the 9 rows, exact on this noise-free table.
+  ASSERT_EQ(j["fitted"].size(), 8u);
+  for (const auto& row : j["fitted"]) {
+    EXPECT_NE(row["row"].get<int>(), 5);
+    EXPECT_LT(std::abs(row["relative_error"].get<double>()), 1e-4) << row.dump();
+  }
   const auto text = slurp(d / "card.toml");
   EXPECT_NE(text.find("abc123"), std::string::npos);
   EXPECT_NE(text.find("truth_sha256"), std::string::npos);

@@ -132,13 +132,15 @@ log "truth table $TRUTH: $(( $(wc -l < "$TRUTH") - 1 )) runs; held out rows $hol
 commit=${CODE_COMMIT:-$(git -C "$ROOT" rev-parse HEAD 2>/dev/null || echo unknown)}
 version=${CODE_VERSION:-$("$AUGER" --version 2>/dev/null | head -1 || echo unknown)}
 FIT_AUGER=$(readlink -f "${FIT_AUGER:-$AUGER}")
-# The efficiency closure: affine in the seven contact parameters, plus the square of the wall friction (the dominant
-# factor, varied over 0.2-1.0; the centre runs carry the curvature); CLOSURE overrides it.
-CLOSURE=${CLOSURE:-volumetric_efficiency:restitution_pp,friction_pp,rolling_friction_pp,restitution_pw,friction_pw,rolling_friction_pw,surface_energy_pp_j_m2,friction_pw^2}
+# The efficiency closure, fixed in wheat_flour_design.py before the stage-2 runs: affine in the seven contact
+# parameters, the square of the wall friction (the dominant factor; the centre and axial runs carry the curvature)
+# and the six two-factor interactions among mu_pw, mu_r,pw, mu_pp and gamma (the 2^4 factorial resolves them);
+# CLOSURE overrides it.
+CLOSURE=${CLOSURE:-volumetric_efficiency:restitution_pp,friction_pp,rolling_friction_pp,restitution_pw,friction_pw,rolling_friction_pw,surface_energy_pp_j_m2,friction_pw^2,friction_pw*rolling_friction_pw,friction_pw*friction_pp,friction_pw*surface_energy_pp_j_m2,rolling_friction_pw*friction_pp,rolling_friction_pw*surface_energy_pp_j_m2,friction_pp*surface_energy_pp_j_m2}
 "$FIT_AUGER" reduced fit "$TRUTH" --base "$ROOT/models/reduced/wheat_flour_flood_base.toml" --out "$CARD" \
   --closure "$CLOSURE" --observe flow --flow-sd "${FLOW_SD:-0.003}" --hold-out "$hold" \
   --provenance "code_commit=$commit" --provenance "code_version=$version" \
   --provenance "dem_cases=study_flood_slice+wheat_flour_cg3mm=$case_hash with the --set overrides of validation/reduced_model/wheat_flour_design.csv (particles.density_kg_m3=$PARTICLE_DENSITY)" \
   --provenance "date=$(date -u +%F)" \
-  --chart "${CARD%.toml}_mass_flow.png" --format json | tee "$WORK/fit.json"
+  --chart "${CARD%.toml}_mass_flow.png" --parity-chart "${CARD%.toml}_parity.png" --format json | tee "$WORK/fit.json"
 log "card $CARD written"

@@ -69,10 +69,10 @@ TEST(WheatFlourTruthHoldout, HeldOutRowsAreTheDesignsPreChosenHoldoutPoints) {
 }
 
 // Held-out runs: |predicted - DEM| / DEM of the steady mass flow. The issue asks for 3 %.
-// KNOWN FAILURE, disabled so that the default suite stays green, not hidden: with the committed card four of the
-// five held-out runs are within 0.6 %, but row 19 (107 r/min, mu_pw 0.81, mu_r,pw 0.76: the wall-friction x
-// wall-rolling-friction interaction the affine + mu_pw^2 closure lacks) is predicted +12.8 % (see
-// docs/reduced-model.md, "The wheat-flour card"). Run it with --gtest_also_run_disabled_tests.
+// KNOWN FAILURE, disabled so that the default suite stays green, not hidden: the stage-2 card (2^4 factorial + axial
+// points + interactions, 44 fit rows) predicts the five stage-2 held-out runs (rows 30-34) with errors +5.85, +4.80,
+// +2.43, +4.83, -3.78 %: the shape of eta(mu_pw) between the three fitted levels of mu_pw is not quadratic (see
+// docs/reduced-model.md, "Stage 2"). Run it with --gtest_also_run_disabled_tests.
 TEST(WheatFlourTruthHoldout, DISABLED_HeldOutRunsArePredictedWithinTheIssuesTolerance) {
   const auto check = auger::validation::check_held_out_rows(kCard, kTruth, kContacts);
   ASSERT_FALSE(check.fitted.empty());

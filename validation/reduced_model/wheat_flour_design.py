@@ -36,6 +36,10 @@ two-factor interactions among {mu_pw, mu_r,pw, mu_pp, gamma} that the run rows r
 has been run, otherwise the three mu_pw x (mu_r,pw, mu_pp, gamma): mu_pw carries ~90 % of the effect, and the half
 fraction aliases each of them only with an interaction of two weaker factors); no speed term. The stage-2 fit rows
 are every run row except the stage-2 holdout rows (the stage-1 draws included).
+
+Stage 2 outcome (2026-12-19, all 49 rows run): the fixed closure misses the stage-2 held-out rows 30-34 by +5.85,
++4.80, +2.43, +4.83, -3.78 % (docs/reduced-model.md, "Stage 2"). A stage 3 would add mu_pw at coded +-0.5 (crossed
+with a half fraction of mu_r,pw, mu_pp, gamma) and new held-out points, with a closure that can bend in mu_pw.
 """
 import csv
 import os
