@@ -1,7 +1,6 @@
 // `auger dem run|sweep|density`: the screw-conveyor DEM experiment from a case card, a speed sweep, and the
 // bulk-density calibration.
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -121,10 +120,7 @@ void run_sweep(const DemSweepCliOptions& o) {
   pipeline::DemSweepOptions opts;
   opts.out_dir = o.out;
   opts.jobs = o.jobs;
-  // The sweep gives every run OMP_NUM_THREADS threads when it is set (otherwise cores/jobs): --threads sets it.
-  if (o.threads > 0 && ::setenv("OMP_NUM_THREADS", std::to_string(o.threads).c_str(), 1) != 0) {
-    throw InputError("--threads", std::to_string(o.threads), "could not set OMP_NUM_THREADS");
-  }
+  opts.threads_per_run = o.threads;
   opts.progress = [](const std::string& line) { progress("dem sweep: " + line); };
   const pipeline::DemSweepResult sweep = pipeline::run_dem_sweep(c, rpms, opts);
   std::ostringstream t;

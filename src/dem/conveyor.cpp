@@ -57,31 +57,28 @@ double periodic_length(const ConveyorCase& c) { return c.periodic_pitches * lead
 // each strip reaches the tube height at its inner edge, leaving gaps of at most the sagitta across one strip).
 constexpr int hopper_end_strips = 16;
 
-struct Layout {
-  Box box;
-};
-
 // A sphere past this plane (or below removal_z) has left the conveyor: it counts as discharged.
 double removal_x(const ConveyorCase& c) { return c.tube_end_m + 2.0 * c.particles.radius_max_m + 0.005; }
 double removal_z(const ConveyorCase& c) { return -tube_radius(c) - 2.0 * c.particles.radius_max_m; }
 
-Layout make_layout(const ConveyorCase& c) {
-  Layout l;
+// The engine's box: the slice (periodic along x) or the tube, hopper and a margin past the removal plane.
+Box simulation_box(const ConveyorCase& c) {
+  Box box;
   const double r = tube_radius(c);
   const double rmax = c.particles.radius_max_m;
   if (c.mode == ConveyorMode::periodic) {
     const double m = 4.0 * rmax;
-    l.box.lo = {0.0, -r - m, -r - m};
-    l.box.hi = {periodic_length(c), r + m, r + m};
-    l.box.periodic = {true, false, false};
-    return l;
+    box.lo = {0.0, -r - m, -r - m};
+    box.hi = {periodic_length(c), r + m, r + m};
+    box.periodic = {true, false, false};
+    return box;
   }
   const double half_y = std::max(r, 0.5 * c.hopper.width_m) + 4.0 * rmax;
   const double top = hopper_base_z(c) + c.hopper.height_m + 4.0 * rmax;
   // Beyond the removal plane a discharged sphere drifts for at most one sample window before it is deleted.
-  l.box.lo = {c.tube_start_m - 0.02 - 4.0 * rmax, -half_y, -r - 0.1};
-  l.box.hi = {removal_x(c) + 0.05 + 4.0 * rmax, half_y, top};
-  return l;
+  box.lo = {c.tube_start_m - 0.02 - 4.0 * rmax, -half_y, -r - 0.1};
+  box.hi = {removal_x(c) + 0.05 + 4.0 * rmax, half_y, top};
+  return box;
 }
 
 // --- restart state: a text file of named fields, doubles in hexadecimal (exact) ------------------------------------
@@ -391,13 +388,12 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
                      "give a checkpoint directory");
   }
   const bool periodic = c.mode == ConveyorMode::periodic;
-  const Layout layout = make_layout(c);
   const double r_tube = tube_radius(c);
   const Vec3 axis{1.0, 0.0, 0.0}, origin{0.0, 0.0, 0.0};
   const double direction = static_cast<double>(c.conveying_direction);
 
   SimulationSettings settings;
-  settings.box = layout.box;
+  settings.box = simulation_box(c);
   settings.rayleigh_fraction = c.rayleigh_fraction;
   settings.time_step_s = c.time_step_s;
   settings.model = c.contacts.model;

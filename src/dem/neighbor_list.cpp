@@ -139,19 +139,6 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
     first_.insert(first_.end(), thread_first[t].begin(), thread_first[t].end());
     second_.insert(second_.end(), thread_second[t].begin(), thread_second[t].end());
   }
-  // Incident-pair index (CSR) for the race-free per-particle gather.
-  incident_offset_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < first_.size(); ++k) {
-    ++incident_offset_[first_[k] + 1];
-    ++incident_offset_[second_[k] + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) incident_offset_[i + 1] += incident_offset_[i];
-  incident_.resize(2 * first_.size());
-  std::vector<std::uint32_t> fill(incident_offset_.begin(), incident_offset_.end() - 1);
-  for (std::size_t k = 0; k < first_.size(); ++k) {
-    incident_[fill[first_[k]]++] = static_cast<std::uint32_t>(2 * k);
-    incident_[fill[second_[k]]++] = static_cast<std::uint32_t>(2 * k + 1);
-  }
 }
 
 bool NeighborList::needs_rebuild(const std::vector<Vec3>& positions) const {

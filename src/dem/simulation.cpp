@@ -8,7 +8,6 @@
 #include <utility>
 
 #include "auger/core/error.hpp"
-#include "auger/dem/walls.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -194,20 +193,12 @@ void Simulation::prepare() {
     }
   }
   if (settings_.skin_m == 0.0) settings_.skin_m = 0.3 * r_max;
-  // Walls whose surface cannot move (see wall_search_mask_): a tube or cone turns about its own axis, which
-  // leaves the surface in place; a plane is fixed when its translation velocity (probed as the velocity it
-  // reports at a contact) is zero. Every other wall is searched for all particles at every evaluation.
+  // Walls whose surface never moves (Wall::surface_fixed) are searched only near the particles that were within
+  // reach at the last list build (wall_search_mask_; the first 32 walls); every other wall for all particles.
   static_wall_.assign(walls_.size(), 0);
   all_walls_static_ = true;
   for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
-    const Wall* wall = walls_[wi].get();
-    bool fixed = dynamic_cast<const CylinderWall*>(wall) != nullptr || dynamic_cast<const ConeWall*>(wall) != nullptr;
-    if (dynamic_cast<const PlaneWall*>(wall) != nullptr) {
-      std::vector<WallContact> probe;
-      wall->find_contacts(Vec3{}, infinite, 0.0, probe);  // a plane reports any point within an infinite radius
-      fixed = probe.size() == 1 && probe[0].velocity == Vec3{};
-    }
-    static_wall_[wi] = (fixed && wi < 32) ? 1 : 0;
+    static_wall_[wi] = (wi < 32 && walls_[wi]->surface_fixed()) ? 1 : 0;
     all_walls_static_ = all_walls_static_ && static_wall_[wi] != 0;
   }
   wall_slot_key_.resize(n * wall_slots, 0);

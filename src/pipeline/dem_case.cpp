@@ -658,9 +658,9 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
 }
 
 namespace {
-// OpenMP threads of each sweep run: the user's OMP_NUM_THREADS (its first, outermost value) when set — `auger dem
-// sweep --threads N` sets it — otherwise the cores shared out among the parallel runs. (Each run's thread count
-// is set explicitly, because a std::thread does not inherit the caller's omp_set_num_threads.)
+// OpenMP threads of each sweep run when DemSweepOptions::threads_per_run is 0: the user's OMP_NUM_THREADS (its
+// first, outermost value) when set, otherwise the cores shared out among the parallel runs. (Each run's thread
+// count is set explicitly, because a std::thread does not inherit the caller's omp_set_num_threads.)
 int sweep_threads_per_run(int jobs) {
   if (const char* env = std::getenv("OMP_NUM_THREADS")) {
     const std::string text(env);
@@ -690,7 +690,10 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
   }
   DemSweepResult out;
   out.jobs = std::min<int>(options.jobs, static_cast<int>(rpms.size()));
-  const int threads_per_run = sweep_threads_per_run(out.jobs);
+  if (options.threads_per_run < 0) {
+    throw InputError("--threads", std::to_string(options.threads_per_run), "give a thread count >= 1 (0: the default)");
+  }
+  const int threads_per_run = options.threads_per_run > 0 ? options.threads_per_run : sweep_threads_per_run(out.jobs);
   if (!options.out_dir.empty()) {
     io::ensure_writable_directory(options.out_dir);
   }

@@ -7,6 +7,7 @@
 
 #include "auger/core/error.hpp"
 #include "auger/dem/conveyor.hpp"
+#include "soft_conveyor.hpp"
 
 using namespace auger::dem;
 
@@ -14,18 +15,11 @@ namespace {
 
 // Coarse, soft spheres (r = 5 mm, E = 5 MPa) so that a slice runs in seconds; the study screw and tube.
 ConveyorCase tiny_periodic(int direction, Handedness hand) {
-  ConveyorCase c;
+  ConveyorCase c = auger::test_conveyor::soft_sphere_conveyor();
   c.mode = ConveyorMode::periodic;
   c.screw.handedness = hand;
   c.periodic_pitches = 1;
   c.fill_level = 0.3;
-  c.particles.radius_min_m = c.particles.radius_max_m = 0.005;
-  c.particles.material = Material{"coarse", 1000.0, 5e6, 0.3};
-  c.contacts.wall_material = Material{"steel", 7800.0, 5e6, 0.3};
-  c.contacts.particle_particle.friction = 0.5;
-  c.contacts.particle_wall.friction = 0.4;
-  c.bulk_density_kg_m3 = 600.0;
-  c.speed_rpm = 150.0;
   c.conveying_direction = direction;
   c.duration_s = 0.8;
   c.sample_interval_s = 0.02;

@@ -11,6 +11,7 @@
 
 #include "auger/core/error.hpp"
 #include "auger/dem/conveyor.hpp"
+#include "soft_conveyor.hpp"
 
 using namespace auger::dem;
 
@@ -18,17 +19,10 @@ namespace {
 
 // Soft 5 mm spheres in the study's screw and tube, 0.2 m long with a 0.1 m feed section (as test_conveyor.cpp).
 ConveyorCase tiny_full(double prefill) {
-  ConveyorCase c;
+  ConveyorCase c = auger::test_conveyor::soft_sphere_conveyor();
   c.name = "tiny_full_prefill";
   c.mode = ConveyorMode::full;
   c.particles.radius_min_m = 0.0045;
-  c.particles.radius_max_m = 0.005;
-  c.particles.material = Material{"coarse", 1000.0, 5e6, 0.3};
-  c.contacts.wall_material = Material{"steel", 7800.0, 5e6, 0.3};
-  c.contacts.particle_particle.friction = 0.5;
-  c.contacts.particle_wall.friction = 0.4;
-  c.bulk_density_kg_m3 = 600.0;
-  c.speed_rpm = 150.0;
   c.screw.flight_start_m = c.screw.shaft_start_m = c.tube_start_m = 0.0;
   c.screw.flight_end_m = c.screw.shaft_end_m = c.tube_end_m = 0.25;  // conveying section 0.15 m: 1.5 pitches
   c.feed_length_m = 0.1;

@@ -22,6 +22,7 @@
 
 #include "auger/core/error.hpp"
 #include "auger/dem/conveyor.hpp"
+#include "soft_conveyor.hpp"
 
 using namespace auger::dem;
 namespace fs = std::filesystem;
@@ -37,19 +38,12 @@ fs::path scratch(const std::string& name) {
 
 // The tiny soft-sphere conveyor of test_conveyor.cpp (r = 5 mm, E = 5 MPa), short.
 ConveyorCase tiny(ConveyorMode mode) {
-  ConveyorCase c;
+  ConveyorCase c = auger::test_conveyor::soft_sphere_conveyor();
   c.name = mode == ConveyorMode::full ? "tiny_full" : "tiny_periodic";
   c.mode = mode;
   c.periodic_pitches = 1;
   c.fill_level = 0.3;
-  c.particles.radius_min_m = 0.0045;
-  c.particles.radius_max_m = 0.005;  // a size range, so the factory's radius draws are part of the state
-  c.particles.material = Material{"coarse", 1000.0, 5e6, 0.3};
-  c.contacts.wall_material = Material{"steel", 7800.0, 5e6, 0.3};
-  c.contacts.particle_particle.friction = 0.5;
-  c.contacts.particle_wall.friction = 0.4;
-  c.bulk_density_kg_m3 = 600.0;
-  c.speed_rpm = 150.0;
+  c.particles.radius_min_m = 0.0045;  // a size range, so the factory's radius draws are part of the state
   c.sample_interval_s = 0.02;
   c.output_interval_s = 0.04;
   c.batches = 5;

@@ -50,8 +50,6 @@ void check_random(std::array<bool, 3> periodic, Vec3 hi, std::size_t n, unsigned
   const auto expected = brute_force(x, r, box, extra + skin);
   EXPECT_EQ(found, expected);
   EXPECT_GT(expected.size(), n / 4);  // the configuration is dense enough to exercise the cells
-  // Incident index lists every pair twice.
-  EXPECT_EQ(list.incident().size(), 2 * list.pair_count());
 }
 
 }  // namespace
@@ -112,6 +110,5 @@ TEST(NeighborList, ThreadedBuildGivesTheSerialListInOrder) {
   threaded.build(x, r, box, 0.1e-3, 0.3e-3, 0);
   EXPECT_EQ(serial.first(), threaded.first());
   EXPECT_EQ(serial.second(), threaded.second());
-  EXPECT_EQ(serial.incident(), threaded.incident());
   EXPECT_GT(serial.pair_count(), 1000u);
 }

@@ -414,3 +414,19 @@ TEST(Walls, SpheresSettleInAnOpenBoxAndLoadItWithTheirWeight) {
     EXPECT_GT(p.z, 0.0);
   }
 }
+
+TEST(WallSurfaceFixed, OnlyWallsWhoseSurfaceStaysInPlaceAreFixed) {
+  // Simulation searches a fixed wall only near the particles within reach at the last list build, so a wall that
+  // translates must say it is not fixed; spinning about its own symmetry axis keeps a tube, cone or disc in place.
+  EXPECT_TRUE(PlaneWall({0, 0, 0}, {0, 0, 1}, 0).surface_fixed());
+  EXPECT_FALSE(PlaneWall({0, 0, 0}, {0, 0, 1}, 0, {0, 0, 0.1}).surface_fixed());
+  EXPECT_TRUE(RectangleWall({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.1, 0.1, 0).surface_fixed());
+  EXPECT_FALSE(RectangleWall({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.1, 0.1, 0, {0.1, 0, 0}).surface_fixed());
+  EXPECT_TRUE(CylinderWall({0, 0, 0}, {0, 0, 1}, 0.05, 0.0, 0.1, true, 0, 10.0).surface_fixed());
+  EXPECT_TRUE(ConeWall({0, 0, 0}, {0, 0, 1}, 0.5, 0.01, 0.05, true, 0, 10.0).surface_fixed());
+  EXPECT_TRUE(AnnulusWall({0, 0, 0}, {0, 0, 1}, 0.0, 0.05, 0, {}, 10.0).surface_fixed());
+  EXPECT_FALSE(AnnulusWall({0, 0, 0}, {0, 0, 1}, 0.0, 0.05, 0, {0, 0, 0.1}).surface_fixed());
+  EXPECT_TRUE(BoxWall({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.1, 0.1, 0.1}, true, 0).surface_fixed());
+  EXPECT_FALSE(BoxWall({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.1, 0.1, 0.1}, true, 0, BoxWall::all_faces, {},
+                       {0, 0, 1.0}).surface_fixed());
+}

@@ -57,10 +57,6 @@ class NeighborList {
   const std::vector<std::uint32_t>& second() const noexcept { return second_; }
   /// Storage order grouping particles by cell (for spatial sorting); valid after build().
   const std::vector<std::size_t>& cell_order() const noexcept { return cell_order_; }
-  /// Incident pairs of particle i: entries [offset[i], offset[i+1]) of incident(); each entry is
-  /// 2·pair + (1 if i is the pair's second particle).
-  const std::vector<std::uint32_t>& incident_offset() const noexcept { return incident_offset_; }
-  const std::vector<std::uint32_t>& incident() const noexcept { return incident_; }
   double skin() const noexcept { return skin_; }
   /// Positions at the last build (the reference of needs_rebuild).
   const std::vector<Vec3>& reference_positions() const noexcept { return reference_positions_; }
@@ -68,7 +64,6 @@ class NeighborList {
  private:
   std::vector<std::uint32_t> first_, second_;
   std::vector<std::size_t> cell_order_;
-  std::vector<std::uint32_t> incident_offset_, incident_;
   std::vector<Vec3> reference_positions_;
   std::vector<std::uint32_t> cell_start_, cell_particles_;
   double skin_ = 0.0;

@@ -54,6 +54,12 @@ class Wall {
   /// wall without rolling on it feels no rolling torque. Queried once per wall per force evaluation.
   virtual Vec3 angular_velocity_rad_s() const { return {}; }
 
+  /// True when the wall's surface never moves (it may spin about an axis it is symmetric about, as a tube or a
+  /// disc turning in place) and its contacts never switch on or off: the engine then searches it only for the
+  /// particles that were within reach at the last neighbour-list build. False (the safe default) for walls that
+  /// move, deform or can be enabled between steps.
+  virtual bool surface_fixed() const { return false; }
+
   /// One line naming the wall and its parameters, for logs and error messages.
   virtual std::string describe() const = 0;
 

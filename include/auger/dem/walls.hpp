@@ -16,6 +16,7 @@ class PlaneWall final : public Wall {
  public:
   PlaneWall(const Vec3& point, const Vec3& normal, int material, const Vec3& velocity = {});
   void set_time(double time_s) override;
+  bool surface_fixed() const override { return velocity_ == Vec3{}; }
   void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
   std::string describe() const override;
 
@@ -30,6 +31,7 @@ class RectangleWall final : public Wall {
   RectangleWall(const Vec3& centre, const Vec3& normal, const Vec3& u_axis, double half_length_u_m,
                 double half_length_v_m, int material, const Vec3& velocity = {});
   void set_time(double time_s) override;
+  bool surface_fixed() const override { return velocity_ == Vec3{}; }
   void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
   std::string describe() const override;
 
@@ -47,6 +49,7 @@ class CylinderWall final : public Wall {
   CylinderWall(const Vec3& axis_point, const Vec3& axis, double radius_m, double axial_min_m, double axial_max_m,
                bool inside, int material, double angular_velocity_rad_s = 0.0);
   Vec3 angular_velocity_rad_s() const override { return axis_ * omega_; }
+  bool surface_fixed() const override { return true; }  // spinning about its own axis leaves it in place
   void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
   std::string describe() const override;
 
@@ -67,6 +70,7 @@ class AnnulusWall final : public Wall {
               const Vec3& velocity = {}, double angular_velocity_rad_s = 0.0);
   void set_time(double time_s) override;
   Vec3 angular_velocity_rad_s() const override { return normal_ * omega_; }
+  bool surface_fixed() const override { return velocity_ == Vec3{}; }  // spin about the normal: in place
   void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
   std::string describe() const override;
 
@@ -87,6 +91,7 @@ class ConeWall final : public Wall {
   ConeWall(const Vec3& axis_point, const Vec3& axis, double half_angle_rad, double small_radius_m,
            double large_radius_m, bool inside, int material, double angular_velocity_rad_s = 0.0);
   Vec3 angular_velocity_rad_s() const override { return axis_ * omega_; }
+  bool surface_fixed() const override { return true; }  // spinning about its own axis leaves it in place
   void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
   std::string describe() const override;
   /// Axial distance between the small and the large rim [m].
@@ -116,6 +121,7 @@ class BoxWall final : public Wall {
           const Vec3& angular_velocity_rad_s = {});
   void set_time(double time_s) override;
   Vec3 angular_velocity_rad_s() const override { return omega_; }
+  bool surface_fixed() const override { return velocity_ == Vec3{} && omega_ == Vec3{}; }
   void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
   std::string describe() const override;
   /// Current centre and axes (after set_time).

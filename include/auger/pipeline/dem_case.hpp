@@ -85,7 +85,9 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options);
 
 struct DemSweepOptions {
   std::filesystem::path out_dir;        ///< sweep.csv, sweep.json, mass_flow_vs_speed.png, rpm_<speed>/ per run
-  int jobs = 1;                         ///< runs at the same time (threads; each run gets cores/jobs threads)
+  int jobs = 1;                         ///< runs at the same time (threads)
+  /// OpenMP threads of each run: > 0 that many; 0 OMP_NUM_THREADS (its first value) when set, else cores/jobs.
+  int threads_per_run = 0;
   std::function<void(const std::string&)> progress;
 };
 
