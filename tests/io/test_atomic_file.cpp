@@ -25,6 +25,14 @@ using auger::io::write_file_atomic;
 
 namespace {
 
+/// True when `nobody` may walk down to `p` (every ancestor has the others-search bit): the tests that drop root
+/// need it; a checkout under a mode-0700 directory (mktemp -d) does not give it.
+bool unprivileged_can_reach(const fs::path& p) {
+  for (fs::path a = fs::absolute(p); a != a.root_path(); a = a.parent_path())
+    if ((fs::status(a).permissions() & fs::perms::others_exec) == fs::perms::none) return false;
+  return true;
+}
+
 fs::path scratch(const std::string& name) {
   const fs::path dir = fs::path(AUGER_BINARY_DIR) / "test-scratch" / "atomic_file" / name;
   fs::remove_all(dir);
@@ -111,6 +119,10 @@ TEST(AtomicFile, WriteFailingMidwayKeepsThePreviousFileAndNamesThePath) {
 
 TEST(AtomicFile, ReadOnlyDirectoryIsRefusedWithThePath) {
   const auto dir = scratch("readonly");
+  if (::geteuid() == 0 && !unprivileged_can_reach(dir)) {
+    GTEST_SKIP() << "runs as root and drops to nobody, who cannot reach " << dir << ": build in a directory others "
+                 << "may traverse (the CI clone is)";
+  }
   const fs::path locked = dir / "locked";
   fs::create_directories(locked);
   ASSERT_EQ(::chmod(locked.c_str(), 0555), 0);

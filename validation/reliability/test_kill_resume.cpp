@@ -35,6 +35,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// True when `nobody` may walk down to `p` (every ancestor has the others-search bit): the tests that drop root
+/// need it; a checkout under a mode-0700 directory (mktemp -d) does not give it.
+bool unprivileged_can_reach(const fs::path& p) {
+  for (fs::path a = fs::absolute(p); a != a.root_path(); a = a.parent_path())
+    if ((fs::status(a).permissions() & fs::perms::others_exec) == fs::perms::none) return false;
+  return true;
+}
+
 // The executable of this build tree; AUGER_EXE may name another one (e.g. to test a release build).
 const fs::path auger_exe = std::getenv("AUGER_EXE") != nullptr ? fs::path(std::getenv("AUGER_EXE"))
                                                                 : fs::path(AUGER_BINARY_DIR) / "auger";
@@ -251,6 +259,10 @@ TEST(KillResume, DemRunKilledAtRandomMomentsResumesToTheUninterruptedResult) {
 TEST(KillResume, UnwritableOutputDirectoryIsRefusedBeforeWorkStarts) {
   ASSERT_TRUE(fs::exists(auger_exe)) << auger_exe;
   const fs::path base = scratch("readonly");
+  if (::geteuid() == 0 && !(unprivileged_can_reach(base) && unprivileged_can_reach(auger_exe))) {
+    GTEST_SKIP() << "runs as root and drops to nobody, who cannot reach " << base << " or " << auger_exe
+                 << ": build in a directory others may traverse (the CI clone is)";
+  }
   const fs::path locked = base / "locked";
   fs::create_directories(locked);
   fs::permissions(locked, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read |
