@@ -40,6 +40,23 @@ are every run row except the stage-2 holdout rows (the stage-1 draws included).
 Stage 2 outcome (2026-12-19, all 49 rows run): the fixed closure misses the stage-2 held-out rows 30-34 by +5.85,
 +4.80, +2.43, +4.83, -3.78 % (docs/reduced-model.md, "Stage 2"). A stage 3 would add mu_pw at coded +-0.5 (crossed
 with a half fraction of mu_r,pw, mu_pp, gamma) and new held-out points, with a closure that can bend in mu_pw.
+
+Stage 3 (2026-12-19, chosen before any stage-3 run; all 49 earlier rows have been seen and are fit rows from here on).
+Seed replicates run to decide it (not design rows: /work scratch, reported in docs/reduced-model.md "Stage 3"):
+the PB corner pb05 (mu_pw = 1, mu_r,pw = 0.8) at seeds 1, 2, 3 gives eta 0.599, 0.582, 0.581 and the factorial
+corner f4_02 (the same mu_pw, mu_r,pw, mu_pp, gamma, the other three at the centre) 0.521, 0.528: seed-to-seed noise
+is ~1.5 % of eta, but e_pp, mu_r,pp and e_pw, which no earlier row crosses with mu_pw, move eta by ~11 % at mu_pw = 1
+(and by < 1 % at mu_pw = 0.2: rows 3, 6, 25). The speed line at the centre is flat, but at mu_pw = 1 eta rises with
+speed (rows 44, 38: 60 -> 100 r/min +3.5 %; rows 27, 45: 100 -> 140 r/min +5.3 %). So:
+  * a 2^3 full factorial in e_pp, mu_r,pp, e_pw at mu_pw = +1 (mu_pp, mu_r,pw, gamma at the centre): mu_pw x each;
+  * mu_pw at coded -0.5 and +0.5 (0.4 and 0.8), each crossed with the half fraction gamma = mu_r,pw mu_pp of
+    mu_r,pw, mu_pp, gamma: bends eta(mu_pw) between the earlier levels -1, 0, +1 (a cubic needs a fourth level);
+  * mu_pw = +1 and -1 (the rest at the centre) at 60 and 140 r/min: speed x mu_pw;
+  * 6 NEW held-out points drawn uniformly inside the allowed box and 60-140 r/min (seed 20261219), 2.0 s each (the
+    1.0 s runs' 95 % CIs are up to 2.4 %; 2 s roughly halves the batch variance), never used in a fit.
+The closure of the stage-3 fit is fixed here, before any stage-3 run: eta affine in the seven factors and in speed,
++ mu_pw^2 + mu_pw^3 + mu_pw x each of the six other factors + the three two-factor interactions among mu_r,pw,
+mu_pp, gamma + speed x mu_pw (21 coefficients). Fit rows: every run row except the stage-3 holdout rows.
 """
 import csv
 import os
@@ -102,13 +119,39 @@ def main():
                 coded[4] = level
                 rows.append(("axial_pw_%s" % tag, "fit", 2, 100, 1, "1.0", actual(coded)))
             for k2, (rpm, x) in enumerate(uniform_points(20261214, 5)):
-                rows.append(("holdout_b%d" % (k2 + 1), "holdout", 2, rpm, 1, "1.0", x))
+                rows.append(("holdout_b%d" % (k2 + 1), "fit", 2, rpm, 1, "1.0", x))  # held out of stage 2 only
     # stage-1's unrun rows
     rows.append(("centre_seed2", "fit", 2, 100, 2, "1.0", centre))
     rows.append(("pb01_r60", "fit", 2, 60, 1, "1.0", actual(pb[0][:7])))
     rows.append(("pb02_r140", "fit", 2, 140, 1, "1.0", actual(pb[1][:7])))
     for rpm in (60, 140, 80, 120):
         rows.append(("centre_r%d" % rpm, "fit", 2, rpm, 1, "1.0", centre))
+
+    # stage 3 (see the docstring): weak factors x mu_pw, mu_pw at +-0.5, speed x mu_pw, then the held-out draws
+    E_PP, MU_R_PP, E_PW, MU_PW, MU_R_PW, MU_PP, GAMMA = 0, 2, 3, 4, 5, 1, 6
+    k = 0
+    for i in range(8):
+        coded = [0] * 7
+        coded[MU_PW] = +1
+        for b, j in enumerate((E_PP, MU_R_PP, E_PW)):
+            coded[j] = +1 if (i >> b) & 1 else -1
+        k += 1
+        rows.append(("w3_%02d" % k, "fit", 3, 100, 1, "1.0", actual(coded)))
+    k = 0
+    for level in (-0.5, +0.5):
+        for i in range(4):
+            a, b = (+1 if i & 1 else -1), (+1 if i & 2 else -1)
+            coded = [0] * 7
+            coded[MU_PW], coded[MU_R_PW], coded[MU_PP], coded[GAMMA] = level, a, b, a * b
+            k += 1
+            rows.append(("m3_%02d" % k, "fit", 3, 100, 1, "1.0", actual(coded)))
+    for level, tag in ((+1, "hi"), (-1, "lo")):
+        for rpm in (60, 140):
+            coded = [0] * 7
+            coded[MU_PW] = level
+            rows.append(("s3_pw%s_r%d" % (tag, rpm), "fit", 3, rpm, 1, "1.0", actual(coded)))
+    for k3, (rpm, x) in enumerate(uniform_points(20261219, 6)):
+        rows.append(("holdout_c%d" % (k3 + 1), "holdout", 3, rpm, 1, "2.0", x))
 
     out = os.path.join(os.path.dirname(os.path.abspath(__file__)), "wheat_flour_design.csv")
     with open(out, "w", newline="") as f:
