@@ -146,7 +146,7 @@ io::TableSpec build_spec() {
   term.string("parameter", std::nullopt, targets, "model parameter the term acts on")
       .string("contact", std::nullopt, {}, "name of a [[contact]]")
       .real("coefficient", "", std::nullopt, -kInf, kInf, "change of the parameter per unit normalised contact (to the power)")
-      .integer("power", 1, 1, 2, "1: affine term; 2: square term (curvature)")
+      .integer("power", 1, 1, 3, "1: affine term; 2: square term (curvature); 3: cube term (a closure that bends twice)")
       .string("contact2", std::string(), {}, "second [[contact]] of an interaction term coefficient u u2 (empty: none)");
   root.table(term);
   return root;
@@ -219,7 +219,8 @@ reduced::ReducedModelParameters resolve_card_parameters(const ReducedModelCard& 
                          "add a [[contact]] with that name");
       u2 = (contact_values[c2->name] - c2->reference) / c2->scale;
     }
-    settable_parameter(p, t.parameter) += t.coefficient * (t.power == 2 ? u * u : u) * u2;
+    const double u_power = t.power == 3 ? u * u * u : t.power == 2 ? u * u : u;
+    settable_parameter(p, t.parameter) += t.coefficient * u_power * u2;
   }
   for (const auto& [name, value] : direct) {
     try {

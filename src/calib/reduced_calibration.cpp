@@ -52,6 +52,16 @@ void require_enabled(const reduced::ReducedModelParameters& p, CalibratedParamet
   }
 }
 
+// Every contact index a closure's terms use (with repeats).
+std::vector<std::size_t> closure_contacts(const ParameterClosure& c) {
+  std::vector<std::size_t> all = c.contact_terms;
+  all.insert(all.end(), c.square_terms.begin(), c.square_terms.end());
+  for (const auto& [j, l] : c.product_terms) all.insert(all.end(), {j, l});
+  all.insert(all.end(), c.cube_terms.begin(), c.cube_terms.end());
+  all.insert(all.end(), c.speed_contact_terms.begin(), c.speed_contact_terms.end());
+  return all;
+}
+
 std::vector<std::string> coefficient_names(const CalibrationSetup& setup, const std::vector<std::string>& contacts) {
   std::vector<std::string> names;
   for (const ParameterClosure& c : setup.closures) {
@@ -61,6 +71,8 @@ std::vector<std::string> coefficient_names(const CalibrationSetup& setup, const 
     for (std::size_t j : c.contact_terms) names.push_back(stem + "." + contacts.at(j));
     for (std::size_t j : c.square_terms) names.push_back(stem + "." + contacts.at(j) + "^2");
     for (const auto& [j, l] : c.product_terms) names.push_back(stem + "." + contacts.at(j) + "*" + contacts.at(l));
+    for (std::size_t j : c.cube_terms) names.push_back(stem + "." + contacts.at(j) + "^3");
+    for (std::size_t j : c.speed_contact_terms) names.push_back(stem + ".speed*" + contacts.at(j));
   }
   return names;
 }
@@ -96,10 +108,7 @@ void check_table(const DemTable& table, const CalibrationSetup& setup) {
   }
   for (const ParameterClosure& c : setup.closures) {
     require_enabled(setup.base, c.parameter);
-    std::vector<std::size_t> all = c.contact_terms;
-    all.insert(all.end(), c.square_terms.begin(), c.square_terms.end());
-    for (const auto& [j, l] : c.product_terms) all.insert(all.end(), {j, l});
-    for (std::size_t j : all) {
+    for (std::size_t j : closure_contacts(c)) {
       if (j >= nc) {
         throw InputError(kWhere, "closure of " + to_string(c.parameter) + " uses contact term " + std::to_string(j) +
                                      " but the table has " + std::to_string(nc),
@@ -143,6 +152,11 @@ CalibrationResult result_from_fit(const stats::NonlinearLeastSquaresResult& fit,
 
 }  // namespace
 
+std::size_t coefficient_count(const ParameterClosure& c) {
+  return 1 + (c.speed_term ? 1 : 0) + c.contact_terms.size() + c.square_terms.size() + c.product_terms.size() +
+         c.cube_terms.size() + c.speed_contact_terms.size();
+}
+
 std::string to_string(CalibratedParameter parameter) {
   switch (parameter) {
     case CalibratedParameter::volumetric_efficiency: return "volumetric_efficiency";
@@ -164,28 +178,19 @@ reduced::ReducedModelParameters apply_closures(const CalibrationSetup& setup, co
   reduced::ReducedModelParameters p = setup.base;
   Eigen::Index k = 0;
   const double x_speed = speed_rpm / setup.reference_speed_rpm - 1.0;
+  auto normalised = [&](std::size_t i) {
+    const double ref = i < setup.contact_reference.size() ? setup.contact_reference[i] : 0.0;
+    const double scale = i < setup.contact_scale.size() ? setup.contact_scale[i] : 1.0;
+    return (contacts.at(i) - ref) / scale;
+  };
   for (const ParameterClosure& c : setup.closures) {
     double value = x[k++];
     if (c.speed_term) value += x[k++] * x_speed;
-    for (std::size_t j : c.contact_terms) {
-      const double ref = j < setup.contact_reference.size() ? setup.contact_reference[j] : 0.0;
-      const double scale = j < setup.contact_scale.size() ? setup.contact_scale[j] : 1.0;
-      value += x[k++] * (contacts.at(j) - ref) / scale;
-    }
-    for (std::size_t j : c.square_terms) {
-      const double ref = j < setup.contact_reference.size() ? setup.contact_reference[j] : 0.0;
-      const double scale = j < setup.contact_scale.size() ? setup.contact_scale[j] : 1.0;
-      const double u = (contacts.at(j) - ref) / scale;
-      value += x[k++] * u * u;
-    }
-    for (const auto& [j, l] : c.product_terms) {
-      auto normalised = [&](std::size_t i) {
-        const double ref = i < setup.contact_reference.size() ? setup.contact_reference[i] : 0.0;
-        const double scale = i < setup.contact_scale.size() ? setup.contact_scale[i] : 1.0;
-        return (contacts.at(i) - ref) / scale;
-      };
-      value += x[k++] * normalised(j) * normalised(l);
-    }
+    for (std::size_t j : c.contact_terms) value += x[k++] * normalised(j);
+    for (std::size_t j : c.square_terms) value += x[k++] * normalised(j) * normalised(j);
+    for (const auto& [j, l] : c.product_terms) value += x[k++] * normalised(j) * normalised(l);
+    for (std::size_t j : c.cube_terms) value += x[k++] * std::pow(normalised(j), 3);
+    for (std::size_t j : c.speed_contact_terms) value += x[k++] * x_speed * normalised(j);
     field(p, c.parameter) = value;
   }
   if (k != x.size()) {
@@ -222,7 +227,12 @@ reduced::ReducedModelParameters CalibrationResult::model_parameters(const std::v
       p.reference_speed_rpm = setup.reference_speed_rpm;
       ++k;
     }
-    k += c.contact_terms.size() + c.square_terms.size() + c.product_terms.size();
+    k += c.contact_terms.size() + c.square_terms.size() + c.product_terms.size() + c.cube_terms.size();
+    // s_eta(contacts) = c_speed + sum_j c_speed,j x_j: the speed slope at this contact point
+    for (std::size_t j : c.speed_contact_terms) {
+      const double u = (contacts.at(j) - setup.contact_reference.at(j)) / setup.contact_scale.at(j);
+      p.efficiency_speed_slope += coefficients[k++].estimate * u;
+    }
   }
   return p;
 }
@@ -249,6 +259,10 @@ ReducedModelCard card_from_calibration(const CalibrationResult& result, const st
     for (const auto& [j, l] : c.product_terms)
       card.contact_terms.push_back(
           {to_string(c.parameter), contact_names.at(j), result.coefficients.at(k++).estimate, 1, contact_names.at(l)});
+    for (std::size_t j : c.cube_terms)
+      card.contact_terms.push_back({to_string(c.parameter), contact_names.at(j), result.coefficients.at(k++).estimate, 3});
+    for (std::size_t j : c.speed_contact_terms)  // model_parameters() checked: only the efficiency closure has these
+      card.contact_terms.push_back({"efficiency_speed_slope", contact_names.at(j), result.coefficients.at(k++).estimate, 1});
   }
   return card;
 }
@@ -287,10 +301,7 @@ CalibrationResult calibrate_reduced_model(const DemTable& table, const Calibrati
     }
   }
   for (const ParameterClosure& c : setup.closures) {
-    std::vector<std::size_t> all = c.contact_terms;
-    all.insert(all.end(), c.square_terms.begin(), c.square_terms.end());
-    for (const auto& [j, l] : c.product_terms) all.insert(all.end(), {j, l});
-    for (std::size_t j : all) {
+    for (std::size_t j : closure_contacts(c)) {
       bool varies = false;
       for (const DemObservation& row : table.rows) varies |= row.contact_parameters[j] != table.rows[0].contact_parameters[j];
       if (!varies) {
@@ -303,6 +314,14 @@ CalibrationResult calibrate_reduced_model(const DemTable& table, const Calibrati
   bool speed_varies = false;
   for (const DemObservation& row : table.rows) speed_varies |= row.speed_rpm != table.rows[0].speed_rpm;
   for (const ParameterClosure& c : setup.closures) {
+    if (!c.speed_contact_terms.empty() && !c.speed_term) {
+      throw InputError(kWhere, "the closure of " + to_string(c.parameter) + " has speed x contact terms but no speed term",
+                       "add the speed term (speed_term = true) or drop the speed x contact terms");
+    }
+    if (!c.speed_contact_terms.empty() && c.parameter != CalibratedParameter::volumetric_efficiency) {
+      throw InputError(kWhere, "speed x contact terms in the closure of " + to_string(c.parameter),
+                       "only the volumetric efficiency's speed slope can depend on the contacts: drop them");
+    }
     if (c.speed_term && !speed_varies) {
       throw InputError(kWhere, "the speed term of " + to_string(c.parameter) + " cannot be fitted: every row runs at " +
                                    format_value(table.rows[0].speed_rpm) + " r/min",
@@ -391,8 +410,7 @@ CalibrationResult calibrate_reduced_model(const DemTable& table, const Calibrati
     Eigen::Index k = 0;
     for (const ParameterClosure& c : setup.closures) {
       x0[k++] = c.initial_value;
-      if (c.speed_term) ++k;
-      k += static_cast<Eigen::Index>(c.contact_terms.size() + c.square_terms.size() + c.product_terms.size());
+      k += static_cast<Eigen::Index>(coefficient_count(c)) - 1;
     }
   }
   const stats::NonlinearLeastSquaresResult fit = stats::nonlinear_least_squares(problem, x0);
@@ -403,7 +421,7 @@ CalibrationResult calibrate_reduced_model(const DemTable& table, const Calibrati
     std::size_t k = 0;
     for (const ParameterClosure& c : setup.closures) {
       const double base = std::abs(fit.x[static_cast<Eigen::Index>(k)]);
-      const std::size_t terms = 1 + (c.speed_term ? 1 : 0) + c.contact_terms.size() + c.square_terms.size() + c.product_terms.size();
+      const std::size_t terms = coefficient_count(c);
       for (std::size_t i = 0; i < terms; ++i) base_of[k + i] = base > 0 ? base : 1.0;
       k += terms;
     }

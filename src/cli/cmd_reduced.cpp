@@ -323,11 +323,22 @@ void run_fit(const ReducedCliOptions& o) {
       }
       if (parts.size() > next) {
         for (const auto& name : split_list(parts[next])) {
-          // NAME^2: a square term of that contact (curvature), besides or instead of its linear term
-          if (const auto star = name.find('*'); star != std::string::npos)  // A*B: an interaction term
+          // NAME^2 / NAME^3: a square / cube term of that contact, besides or instead of its linear term;
+          // A*B: an interaction term; speed*NAME: a speed x contact interaction (needs the speed part)
+          const auto ends_with = [&](const char* tail) {
+            return name.size() > 2 && name.compare(name.size() - 2, 2, tail) == 0;
+          };
+          if (name.rfind("speed*", 0) == 0) {
+            if (!c.speed_term)
+              throw InputError("--closure " + spec, "'" + name + "' without the speed part",
+                               "write PARAM:speed:...," + name);
+            c.speed_contact_terms.push_back(contact_index(name.substr(6)));
+          } else if (const auto star = name.find('*'); star != std::string::npos)
             c.product_terms.emplace_back(contact_index(name.substr(0, star)), contact_index(name.substr(star + 1)));
-          else if (name.size() > 2 && name.compare(name.size() - 2, 2, "^2") == 0)
+          else if (ends_with("^2"))
             c.square_terms.push_back(contact_index(name.substr(0, name.size() - 2)));
+          else if (ends_with("^3"))
+            c.cube_terms.push_back(contact_index(name.substr(0, name.size() - 2)));
           else
             c.contact_terms.push_back(contact_index(name));
         }
@@ -419,6 +430,8 @@ void run_fit(const ReducedCliOptions& o) {
     for (std::size_t j : c.contact_terms) card.provenance.method += (c.speed_term || j != c.contact_terms.front() ? "," : "") + contact_names[j];
     for (std::size_t j : c.square_terms) card.provenance.method += "," + contact_names[j] + "^2";
     for (const auto& [j, l] : c.product_terms) card.provenance.method += "," + contact_names[j] + "*" + contact_names[l];
+    for (std::size_t j : c.cube_terms) card.provenance.method += "," + contact_names[j] + "^3";
+    for (std::size_t j : c.speed_contact_terms) card.provenance.method += ",speed*" + contact_names[j];
     card.provenance.method += ")";
   }
   card.provenance.notes = format_calibration_report(result);
@@ -557,7 +570,8 @@ const CommandRegistrar reg(40, [](CLI::App& app) {
     cmd->add_flag("--speed-term", o->speed_term, "let the efficiency depend linearly on speed");
     cmd->add_option("--closure", o->closures,
                     "PARAM[:speed][:CONTACT,...]: fit PARAM as base + speed term + contact terms (repeat; replaces "
-                    "--contacts/--speed-term), e.g. volumetric_efficiency:speed:friction_pp,friction_pw; CONTACT^2 adds a square term, A*B an interaction");
+                    "--contacts/--speed-term), e.g. volumetric_efficiency:speed:friction_pp,friction_pw; CONTACT^2 adds a square term, CONTACT^3 a cube term, A*B an interaction, speed*CONTACT a speed x contact "
+                    "interaction (with :speed:)");
     cmd->add_option("--observe", o->observe, "observables fitted, from flow,fill,velocity,backflow")->capture_default_str();
     cmd->add_option("--flow-sd", o->flow_sd_kg_s, "standard deviation of a run's mass flow (weight), kg/s")
         ->check(CLI::PositiveNumber)->capture_default_str();

@@ -110,3 +110,63 @@ TEST(SquareClosure, CardCarriesAndResolvesAnInteractionTerm) {
               "contact2 = 'rolling_friction_pv'");
   EXPECT_THROW(auger::calib::parse_reduced_model_card(bad, "memory"), auger::InputError);
 }
+
+// Cube terms (power 3) and speed x contact terms (contact terms of efficiency_speed_slope), the stage-3 closure of
+// the wheat-flour card: closed form c0 + c1 u + c3 u^3 + (s0 + s1 u)(n/n_ref - 1) at hand-picked points, the fit of
+// noise-free-ish synthetic data returning the planted coefficients, and the card reproducing the fit's flows.
+TEST(SquareClosure, CardCarriesACubeTermAndASpeedSlopeThatDependsOnAContact) {
+  auger::calib::ReducedModelCard in;
+  in.name = "cube";
+  in.parameters.volumetric_efficiency = 0.7;
+  in.parameters.efficiency_speed_slope = 0.01;
+  in.contacts = {{"friction_pw", 0.6, 0.4, ""}};
+  in.contact_terms = {{"volumetric_efficiency", "friction_pw", -0.1, 3}, {"efficiency_speed_slope", "friction_pw", 0.05, 1}};
+  const auto text = auger::calib::format_reduced_model_card(in);
+  EXPECT_NE(text.find("power = 3"), std::string::npos);
+  const auto out = auger::calib::parse_reduced_model_card(text, "memory");
+  ASSERT_EQ(out.contact_terms.size(), 2u);
+  EXPECT_EQ(out.contact_terms[0].power, 3);
+  // u = 0.5 (friction 0.8): eta0 = 0.7 - 0.1 / 8, slope 0.01 + 0.025; u = -1 (0.2): 0.8, slope -0.04.
+  const auto p = auger::calib::resolve_card_parameters(out, {{"friction_pw", 0.8}});
+  EXPECT_NEAR(p.volumetric_efficiency, 0.7 - 0.0125, 1e-14);
+  EXPECT_NEAR(p.efficiency_speed_slope, 0.035, 1e-14);
+  const auto q = auger::calib::resolve_card_parameters(out, {{"friction_pw", 0.2}});
+  EXPECT_NEAR(q.volumetric_efficiency, 0.8, 1e-14);
+  EXPECT_NEAR(q.efficiency_speed_slope, -0.04, 1e-14);
+  std::string bad = text;
+  bad.replace(bad.find("power = 3"), 9, "power = 4");
+  EXPECT_THROW(auger::calib::parse_reduced_model_card(bad, "memory"), auger::InputError);
+}
+
+TEST(SquareClosure, CalibrationRecoversAPlantedCubeAndSpeedInteractionAndTheCardReproducesThem) {
+  CalibrationSetup truth = quadratic_setup();
+  truth.closures[0].cube_terms = {0};
+  truth.closures[0].speed_contact_terms = {0};
+  Eigen::VectorXd planted(6);
+  planted << 0.75, 0.02, -0.12, 0.04, 0.03, 0.05;  // base, speed, linear, square, cube, speed x friction
+  const std::vector<std::vector<double>> points = {{-1.0}, {-0.5}, {0.0}, {0.5}, {1.0}};
+  const auto table = auger::calib::synthesize_dem_table(truth, planted, {"friction_pw"}, {60, 100, 140}, points, 11);
+  const auto fit = auger::calib::calibrate_reduced_model(table, truth);
+  ASSERT_TRUE(fit.converged);
+  ASSERT_EQ(fit.coefficients.size(), 6u);
+  EXPECT_EQ(fit.coefficients[4].name, "volumetric_efficiency.friction_pw^3");
+  EXPECT_EQ(fit.coefficients[5].name, "volumetric_efficiency.speed*friction_pw");
+  // sd 1e-4 kg/s on ~0.6 kg/s: coefficients to ~1e-3 of their size (as above); 5e-3 is far below every planted term.
+  for (int i = 0; i < 6; ++i) EXPECT_NEAR(fit.coefficients[static_cast<std::size_t>(i)].estimate, planted[i], 5e-3) << i;
+  const auto card = auger::calib::card_from_calibration(fit, {"friction_pw"});
+  for (double rpm : {60.0, 125.0}) {
+    for (double x : {-0.8, 0.3, 0.9}) {
+      const double direct = auger::reduced::predict_steady_mass_flow(fit.parameters_at(rpm, {x}), rpm);
+      const auto p = auger::calib::resolve_card_parameters(card, {{"friction_pw", x}});
+      EXPECT_NEAR(auger::reduced::predict_steady_mass_flow(p, rpm), direct, 1e-12) << rpm << " " << x;
+    }
+  }
+  // Without the speed x contact term the planted interaction is left in the residuals.
+  CalibrationSetup without = truth;
+  without.closures[0].speed_contact_terms.clear();
+  EXPECT_GT(auger::calib::calibrate_reduced_model(table, without).rss, 100 * std::max(fit.rss, 1.0));
+  // A speed x contact term needs the speed term.
+  CalibrationSetup no_speed = truth;
+  no_speed.closures[0].speed_term = false;
+  EXPECT_THROW(auger::calib::calibrate_reduced_model(table, no_speed), auger::InputError);
+}

@@ -6,6 +6,8 @@
 // calibrates through, so it must take all seven of the campaign's contact parameters as inputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <filesystem>
 #include <set>
 #include <string>
@@ -42,9 +44,10 @@ TEST(WheatFlourTruthHoldout, CardRecordsItsTruthTableAndTakesTheCampaignsContact
 }
 
 // The truth table is the design, in design (priority) order — the first rows of it when the extra fitted points at
-// its end were not run: the held-out rows of the card are exactly the design's holdout rows (so the held-out points
-// were not picked after the fit). Stage 1's five draws (holdout1-5) were held out of the stage-1 card; since stage 2
-// they are fit rows (role fit) and stage 2's draws (role holdout) are held out.
+// its end were not run: the held-out rows of the card are exactly the held-out draws of the latest design stage the
+// table reaches (so the held-out points were not picked after the fit). Each stage's draws are held out of that
+// stage's card only and are fit rows from the next stage on: stage 1 holdout1-5, stage 2 holdout_b1-5, stage 3
+// holdout_c1-6 (the design's role column marks the latest stage's draws).
 TEST(WheatFlourTruthHoldout, HeldOutRowsAreTheDesignsPreChosenHoldoutPoints) {
   const auto card = auger::calib::read_reduced_model_card(kCard);
   const auto table = auger::io::read_csv(kTruth);
@@ -53,19 +56,32 @@ TEST(WheatFlourTruthHoldout, HeldOutRowsAreTheDesignsPreChosenHoldoutPoints) {
   const auto fitted = auger::validation::provenance_rows(card.provenance.fitted_runs);
   const std::size_t role_col = design.column_index("role"), name_col = design.column_index("run");
   const auto design_rpm = design.numeric_column("rpm"), truth_rpm = table.numeric_column("rpm");
+  const auto design_stage = design.numeric_column("stage");
   const auto design_pw = design.numeric_column("particle_wall.friction"), truth_pw = table.numeric_column("friction_pw");
   const auto design_gamma = design.numeric_column("particle_particle.surface_energy_j_m2"),
              truth_gamma = table.numeric_column("surface_energy_pp_j_m2");
-  const bool stage1_card = table.n_rows() <= 19;  // the card of the stage-1 table (rows 1-19)
+  double card_stage = 0;
+  for (std::size_t i = 0; i < table.n_rows(); ++i) card_stage = std::max(card_stage, design_stage[i]);
+  const auto stage_draw = [](const std::string& name, int stage) {
+    if (stage == 1) return name.size() == 8 && name.rfind("holdout", 0) == 0 && std::isdigit(name[7]) != 0;
+    return name.rfind(std::string("holdout_") + static_cast<char>('a' + stage - 1), 0) == 0;
+  };
+  std::size_t n_held_out = 0;
+  for (std::size_t i = 0; i < design.n_rows(); ++i) {  // the role column marks the latest stage's draws
+    const std::string& name = design.rows[i][name_col];
+    const int latest = static_cast<int>(design_stage.back());
+    EXPECT_EQ(design.rows[i][role_col] == "holdout", stage_draw(name, latest)) << "design row " << i + 1 << " (" << name << ")";
+  }
   for (std::size_t i = 0; i < table.n_rows(); ++i) {
     const std::string& name = design.rows[i][name_col];
-    const bool stage1_draw = name.rfind("holdout", 0) == 0 && name.rfind("holdout_b", 0) != 0;
-    const bool held_out = stage1_card ? stage1_draw : design.rows[i][role_col] == "holdout";
+    const bool held_out = stage_draw(name, static_cast<int>(card_stage));
+    n_held_out += held_out ? 1 : 0;
     EXPECT_EQ(held_out, fitted.count(i + 1) == 0) << "row " << i + 1 << " (" << name << ")";
     EXPECT_DOUBLE_EQ(design_rpm[i], truth_rpm[i]) << "row " << i + 1;
     EXPECT_NEAR(design_pw[i], truth_pw[i], 1e-9) << "row " << i + 1;
     EXPECT_NEAR(design_gamma[i], truth_gamma[i], 1e-9) << "row " << i + 1;
   }
+  EXPECT_GE(n_held_out, 5U) << "stage " << card_stage << " card";
 }
 
 // Held-out runs: |predicted - DEM| / DEM of the steady mass flow. The issue asks for 3 %.

@@ -37,12 +37,14 @@ struct ContactInput {
 };
 
 /// theta = theta_card + coefficient * ((x - x_ref) / x_scale)^power for one parameter and one contact input
-/// (power 1: the affine term; power 2: a square term, the curvature of a closure fitted over a wide range).
+/// (power 1: the affine term; power 2: a square term, the curvature of a closure fitted over a wide range; power 3:
+/// a cube term). A term on efficiency_speed_slope makes the speed slope depend on the contact point (a speed x
+/// contact interaction of the volumetric efficiency).
 struct ContactTerm {
   std::string parameter;  ///< a settable parameter name (see settable_parameter_names), e.g. "volumetric_efficiency"
   std::string contact;    ///< a ContactInput name
   double coefficient = 0.0;
-  int power = 1;          ///< 1 or 2
+  int power = 1;          ///< 1, 2 or 3
   std::string contact2{};  ///< non-empty: an interaction term coefficient * u * u2 of two contacts (power 1)
 };
 

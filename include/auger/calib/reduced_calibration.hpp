@@ -56,8 +56,16 @@ struct ParameterClosure {
   bool speed_term = false;               ///< fit c_speed
   std::vector<std::size_t> contact_terms;  ///< indices into DemTable::contact_parameter_names
   std::vector<std::size_t> square_terms{};  ///< indices whose square x_j^2 is a term too (after the linear ones)
-  std::vector<std::pair<std::size_t, std::size_t>> product_terms{};  ///< (j, k): an interaction term x_j x_k (last)
+  std::vector<std::pair<std::size_t, std::size_t>> product_terms{};  ///< (j, k): an interaction term x_j x_k
+  std::vector<std::size_t> cube_terms{};  ///< indices whose cube x_j^3 is a term (a response that bends twice)
+  /// indices j of speed x contact interactions x_speed x_j (last): a speed slope that depends on the contact point.
+  /// Only the volumetric efficiency's closure can have them (the card carries them as contact terms of
+  /// efficiency_speed_slope); they need speed_term.
+  std::vector<std::size_t> speed_contact_terms{};
 };
+
+/// Number of fitted coefficients of a closure: base, speed, linear, square, product, cube, speed x contact terms.
+std::size_t coefficient_count(const ParameterClosure& closure);
 
 struct ObservationUncertainty {  ///< standard deviations used as weights (residual = (model - data) / sd)
   double mass_flow_kg_s = 0.005;
@@ -78,7 +86,9 @@ struct CalibrationSetup {
 };
 
 struct FittedCoefficient {
-  std::string name;  ///< "<parameter>.base", "<parameter>.speed", "<parameter>.<contact name>", "<parameter>.<contact>^2"
+  /// "<parameter>.base", ".speed", ".<contact>", ".<contact>^2", ".<contact>*<contact2>", ".<contact>^3",
+  /// ".speed*<contact>"
+  std::string name;
   double estimate = 0.0, std_error = 0.0, ci_low = 0.0, ci_high = 0.0;
   bool identified = true;  ///< false: relative standard error > 0.5 or |correlation| > 0.98 with another coefficient
 };
