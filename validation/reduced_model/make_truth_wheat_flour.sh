@@ -132,11 +132,12 @@ log "truth table $TRUTH: $(( $(wc -l < "$TRUTH") - 1 )) runs; held out rows $hol
 commit=${CODE_COMMIT:-$(git -C "$ROOT" rev-parse HEAD 2>/dev/null || echo unknown)}
 version=${CODE_VERSION:-$("$AUGER" --version 2>/dev/null | head -1 || echo unknown)}
 FIT_AUGER=$(readlink -f "${FIT_AUGER:-$AUGER}")
-# The efficiency closure, fixed in wheat_flour_design.py before the stage-2 runs: affine in the seven contact
-# parameters, the square of the wall friction (the dominant factor; the centre and axial runs carry the curvature)
-# and the six two-factor interactions among mu_pw, mu_r,pw, mu_pp and gamma (the 2^4 factorial resolves them);
-# CLOSURE overrides it.
-CLOSURE=${CLOSURE:-volumetric_efficiency:restitution_pp,friction_pp,rolling_friction_pp,restitution_pw,friction_pw,rolling_friction_pw,surface_energy_pp_j_m2,friction_pw^2,friction_pw*rolling_friction_pw,friction_pw*friction_pp,friction_pw*surface_energy_pp_j_m2,rolling_friction_pw*friction_pp,rolling_friction_pw*surface_energy_pp_j_m2,friction_pp*surface_energy_pp_j_m2}
+# The efficiency closure, fixed in wheat_flour_design.py before the stage-3 runs: affine in speed and the seven
+# contact parameters, the square and the cube of the wall friction mu_pw (five levels of it in the fit rows), mu_pw
+# times each of the six other factors, the three two-factor interactions among mu_r,pw, mu_pp and gamma, and
+# speed x mu_pw (21 coefficients). Stage 2's closure (no speed, no cube, no mu_pw x e_pp / mu_r,pp / e_pw) is in
+# git history (41ab940). CLOSURE overrides it.
+CLOSURE=${CLOSURE:-volumetric_efficiency:speed:restitution_pp,friction_pp,rolling_friction_pp,restitution_pw,friction_pw,rolling_friction_pw,surface_energy_pp_j_m2,friction_pw^2,friction_pw^3,friction_pw*restitution_pp,friction_pw*friction_pp,friction_pw*rolling_friction_pp,friction_pw*restitution_pw,friction_pw*rolling_friction_pw,friction_pw*surface_energy_pp_j_m2,rolling_friction_pw*friction_pp,rolling_friction_pw*surface_energy_pp_j_m2,friction_pp*surface_energy_pp_j_m2,speed*friction_pw}
 "$FIT_AUGER" reduced fit "$TRUTH" --base "$ROOT/models/reduced/wheat_flour_flood_base.toml" --out "$CARD" \
   --closure "$CLOSURE" --observe flow --flow-sd "${FLOW_SD:-0.003}" --hold-out "$hold" \
   --provenance "code_commit=$commit" --provenance "code_version=$version" \
