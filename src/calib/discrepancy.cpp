@@ -128,6 +128,7 @@ std::vector<std::vector<std::size_t>> holdout_groups(const std::vector<int>& gro
   std::map<int, std::vector<std::size_t>> m;
   for (std::size_t i = 0; i < group.size(); ++i) m[by_level ? group[i] : static_cast<int>(i)].push_back(i);
   std::vector<std::vector<std::size_t>> out;
+  out.reserve(m.size());
   for (auto& [g, rows] : m) out.push_back(std::move(rows));
   return out;
 }
@@ -223,6 +224,7 @@ Diagnostics diagnose_residuals(const MeasuredData& data, const Eigen::VectorXd& 
   // without centring it would turn every sign negative (runs test undefined) and pull d towards 0.
   const Eigen::VectorXd centred = (g.residuals.array() - g.bias).matrix();
   std::vector<double> by_speed;
+  by_speed.reserve(order.size());
   for (auto i : order) by_speed.push_back(centred(i));
   g.runs = runs_test(by_speed);
   // Durbin–Watson in time order when there is a time column.
@@ -324,7 +326,7 @@ DiscrepancyReport analyse_discrepancy(const MeasuredData& data, const Discrepanc
   rep.options = options;
   rep.n = n;
   rep.speed_group = group_by_value(data.speed_rpm, options.speed_resolution_rpm);
-  rep.speed_levels = static_cast<std::size_t>(*std::max_element(rep.speed_group.begin(), rep.speed_group.end()) + 1);
+  rep.speed_levels = static_cast<std::size_t>(*std::max_element(rep.speed_group.begin(), rep.speed_group.end())) + 1;
   if (rep.speed_levels < 2)
     throw InputError(data.source, "every row is at one speed (" + fmt(data.speed_rpm(0)) + " r/min)",
                      "the analysis compares speeds: measure at 2 or more speeds (4 or more to test a roll-off)");

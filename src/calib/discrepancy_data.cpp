@@ -39,6 +39,7 @@ MeasuredData MeasuredData::subset(const std::vector<std::size_t>& rows) const {
 MeasuredData make_measured_data(const std::vector<NamedColumn>& columns, const std::string& baseline_column,
                                 const std::string& source) {
   std::vector<std::string> names;
+  names.reserve(columns.size());
   for (const auto& c : columns) names.push_back(c.name);
   const auto find = [&](std::string_view name) -> const NamedColumn* {
     for (const auto& c : columns)

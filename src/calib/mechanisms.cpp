@@ -89,7 +89,7 @@ class NoMechanism final : public Mechanism {
 
 class ClearanceBackflow final : public Mechanism {
  public:
-  explicit ClearanceBackflow(MechanismSettings s) : s_(s) {}
+  explicit ClearanceBackflow(const MechanismSettings& s) : s_(s) {}
   std::string name() const override { return "clearance_backflow"; }
   std::string explanation() const override {
     return "powder leaks back through the flight-tube clearance at a rate independent of speed, so the flow is short "
@@ -125,7 +125,7 @@ class ClearanceBackflow final : public Mechanism {
 
 class IntakeSaturation final : public Mechanism {
  public:
-  explicit IntakeSaturation(MechanismSettings s) : s_(s) {}
+  explicit IntakeSaturation(const MechanismSettings& s) : s_(s) {}
   std::string name() const override { return "intake_saturation"; }
   std::string explanation() const override {
     return "the feed section cannot fill the flights as speed rises: throughput saturates, Q = q / (1 + q / Q_max)";
@@ -161,7 +161,7 @@ class IntakeSaturation final : public Mechanism {
 
 class CentrifugalRolloff final : public Mechanism {
  public:
-  explicit CentrifugalRolloff(MechanismSettings s) : s_(s) {}
+  explicit CentrifugalRolloff(const MechanismSettings& s) : s_(s) {}
   std::string name() const override { return "centrifugal_rolloff"; }
   std::string explanation() const override {
     return "above a critical Froude number Fr = w^2 R / g the powder rides round with the screw and the volumetric "

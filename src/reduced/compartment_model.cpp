@@ -231,7 +231,7 @@ double CompartmentModel::intake_flux(const Rates& r, double m, double* derivativ
 }
 
 template <class AddEntry>
-void CompartmentModel::evaluate(const Rates& r, ConstVectorRef m, double* dm, double* inserted_rate,
+void CompartmentModel::evaluate(const Rates& r, const ConstVectorRef& m, double* dm, double* inserted_rate,
                                 double* discharged_rate, AddEntry* add) const {
   // State indices: cell i (0-based) is 1 + i; inserted 0; discharged N + 1.
   const Eigen::Index n = cell_count_;
@@ -271,7 +271,7 @@ void CompartmentModel::evaluate(const Rates& r, ConstVectorRef m, double* dm, do
   *inserted_rate = intake_total;
 }
 
-void CompartmentModel::rhs(double t, ConstVectorRef y, VectorRef ydot) const {
+void CompartmentModel::rhs(double t, const ConstVectorRef& y, VectorRef ydot) const {
   const Rates r = rates_at(schedule_.speed_rpm_at(t));
   const Eigen::Index n = cell_count_;
   double inserted = 0.0, discharged = 0.0;
@@ -280,7 +280,7 @@ void CompartmentModel::rhs(double t, ConstVectorRef y, VectorRef ydot) const {
   ydot[n + 1] = discharged;
 }
 
-void CompartmentModel::jacobian(double t, ConstVectorRef y, JacobianSink& jacobian) const {
+void CompartmentModel::jacobian(double t, const ConstVectorRef& y, JacobianSink& jacobian) const {
   const Rates r = rates_at(schedule_.speed_rpm_at(t));
   const Eigen::Index n = cell_count_;
   Eigen::VectorXd scratch(n);
@@ -289,12 +289,12 @@ void CompartmentModel::jacobian(double t, ConstVectorRef y, JacobianSink& jacobi
   evaluate(r, y.segment(1, n), scratch.data(), &inserted, &discharged, &add);
 }
 
-void CompartmentModel::cell_rhs(const Rates& r, ConstVectorRef holdup, VectorRef holdup_rate) const {
+void CompartmentModel::cell_rhs(const Rates& r, const ConstVectorRef& holdup, VectorRef holdup_rate) const {
   double inserted = 0.0, discharged = 0.0;
   evaluate<NoEntries>(r, holdup, holdup_rate.data(), &inserted, &discharged, nullptr);
 }
 
-void CompartmentModel::cell_jacobian(const Rates& r, ConstVectorRef holdup, Eigen::MatrixXd& jacobian_cells) const {
+void CompartmentModel::cell_jacobian(const Rates& r, const ConstVectorRef& holdup, Eigen::MatrixXd& jacobian_cells) const {
   const Eigen::Index n = cell_count_;
   jacobian_cells.setZero(n, n);
   Eigen::VectorXd scratch(n);
@@ -305,7 +305,7 @@ void CompartmentModel::cell_jacobian(const Rates& r, ConstVectorRef holdup, Eige
   evaluate(r, holdup, scratch.data(), &inserted, &discharged, &add);
 }
 
-void CompartmentModel::parameter_derivative(double t, ConstVectorRef y, Eigen::Index j, VectorRef dfdp) const {
+void CompartmentModel::parameter_derivative(double t, const ConstVectorRef& y, Eigen::Index j, VectorRef dfdp) const {
   if (j < 0 || j >= parameter_count()) {
     throw ModelError("CompartmentModel::parameter_derivative: parameter index " + std::to_string(j) + " of " +
                      std::to_string(parameter_count()) + "; call set_sensitivity_parameters first");
@@ -347,7 +347,7 @@ void CompartmentModel::parameter_derivative(double t, ConstVectorRef y, Eigen::I
   }
 }
 
-Eigen::VectorXd CompartmentModel::outflow_gradient(double t, ConstVectorRef y, const Eigen::MatrixXd& s) const {
+Eigen::VectorXd CompartmentModel::outflow_gradient(double t, const ConstVectorRef& y, const Eigen::MatrixXd& s) const {
   const Rates r = rates_at(schedule_.speed_rpm_at(t));
   double slope = 0.0;
   forward_flux(r, y[cell_count_], &slope);
@@ -360,26 +360,26 @@ Eigen::VectorXd CompartmentModel::outflow_gradient(double t, ConstVectorRef y, c
   return gradient;
 }
 
-double CompartmentModel::outflow_kg_s(double t, ConstVectorRef y) const {
+double CompartmentModel::outflow_kg_s(double t, const ConstVectorRef& y) const {
   const Rates r = rates_at(schedule_.speed_rpm_at(t));
   double derivative = 0.0;
   return forward_flux(r, y[cell_count_], &derivative);
 }
 
-double CompartmentModel::intake_kg_s(double t, ConstVectorRef y) const {
+double CompartmentModel::intake_kg_s(double t, const ConstVectorRef& y) const {
   const Rates r = rates_at(schedule_.speed_rpm_at(t));
   double total = 0.0, derivative = 0.0;
   for (Eigen::Index i = 0; i < feed_cell_count_; ++i) total += intake_flux(r, y[1 + i], &derivative);
   return total;
 }
 
-double CompartmentModel::holdup_kg(ConstVectorRef y) const { return y.segment(1, cell_count_).sum(); }
+double CompartmentModel::holdup_kg(const ConstVectorRef& y) const { return y.segment(1, cell_count_).sum(); }
 
-double CompartmentModel::mass_balance_defect_kg(ConstVectorRef y) const {
+double CompartmentModel::mass_balance_defect_kg(const ConstVectorRef& y) const {
   return y[0] - holdup_kg(y) - y[cell_count_ + 1];
 }
 
-double CompartmentModel::steady_state_indicator(double t, ConstVectorRef y, double relative_rate) const {
+double CompartmentModel::steady_state_indicator(double t, const ConstVectorRef& y, double relative_rate) const {
   Eigen::VectorXd ydot(size());
   rhs(t, y, ydot);
   return relative_rate * outflow_kg_s(t, y) - ydot.segment(1, cell_count_).cwiseAbs().sum();

@@ -4,7 +4,7 @@
 
 namespace auger::reduced {
 
-void OdeOperator::jacobian(double /*t*/, ConstVectorRef /*y*/, JacobianSink& /*jacobian*/) const {
+void OdeOperator::jacobian(double /*t*/, const ConstVectorRef& /*y*/, JacobianSink& /*jacobian*/) const {
   throw ModelError("OdeOperator::jacobian: this operator has no analytic Jacobian (has_jacobian() is false); "
                    "let the integrator use difference quotients");
 }

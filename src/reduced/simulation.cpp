@@ -56,7 +56,7 @@ Trajectory simulate(const ReducedModelParameters& parameters, const SpeedSchedul
     }
   }
   const int root_count = 1 + static_cast<int>(options.events.size());
-  integrator->set_root_functions(root_count, [&model, &options, relative_rate](double t, ConstVectorRef state,
+  integrator->set_root_functions(root_count, [&model, &options, relative_rate](double t, const ConstVectorRef& state,
                                                                                VectorRef g) {
     g[0] = model.steady_state_indicator(t, state, relative_rate);
     for (std::size_t i = 0; i < options.events.size(); ++i) g[static_cast<Eigen::Index>(1 + i)] = options.events[i].g(t, state);

@@ -280,8 +280,8 @@ TEST(CompartmentModel, UserEventsAreLocatedByTheRootFinder) {
   SimulationOptions o;
   o.end_time_s = 30.0;
   o.output_interval_s = 1.0;
-  o.events = {{"discharged 5 kg", [discharged](double, ConstVectorRef y) { return y[discharged] - 5.0; }, +1},
-              {"outflow at 90 %", [&model, q](double t, ConstVectorRef y) { return model.outflow_kg_s(t, y) - 0.9 * q; },
+  o.events = {{"discharged 5 kg", [discharged](double, const ConstVectorRef& y) { return y[discharged] - 5.0; }, +1},
+              {"outflow at 90 %", [&model, q](double t, const ConstVectorRef& y) { return model.outflow_kg_s(t, y) - 0.9 * q; },
                +1}};
   const Trajectory tr = simulate(p, SpeedSchedule::constant(100), o);
   ASSERT_EQ(tr.events.size(), 2u);

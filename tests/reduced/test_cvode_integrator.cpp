@@ -18,12 +18,12 @@ class DampedRotation final : public OdeOperator {
  public:
   static constexpr double a = 0.5, w = 2.0;
   Eigen::Index size() const override { return 2; }
-  void rhs(double, ConstVectorRef y, VectorRef ydot) const override {
+  void rhs(double, const ConstVectorRef& y, VectorRef ydot) const override {
     ydot[0] = -a * y[0] + w * y[1];
     ydot[1] = -w * y[0] - a * y[1];
   }
   bool has_jacobian() const override { return true; }
-  void jacobian(double, ConstVectorRef, JacobianSink& j) const override {
+  void jacobian(double, const ConstVectorRef&, JacobianSink& j) const override {
     j.add(0, 0, -a);
     j.add(0, 1, w);
     j.add(1, 0, -w);
@@ -39,9 +39,9 @@ class Logistic final : public OdeOperator {
  public:
   static constexpr double r = 1.5, K = 2.0, y0 = 0.1;
   Eigen::Index size() const override { return 1; }
-  void rhs(double, ConstVectorRef y, VectorRef ydot) const override { ydot[0] = r * y[0] * (1 - y[0] / K); }
+  void rhs(double, const ConstVectorRef& y, VectorRef ydot) const override { ydot[0] = r * y[0] * (1 - y[0] / K); }
   bool has_jacobian() const override { return true; }
-  void jacobian(double, ConstVectorRef y, JacobianSink& j) const override { j.add(0, 0, r * (1 - 2 * y[0] / K)); }
+  void jacobian(double, const ConstVectorRef& y, JacobianSink& j) const override { j.add(0, 0, r * (1 - 2 * y[0] / K)); }
   static double exact(double t) { return K / (1 + (K / y0 - 1) * std::exp(-r * t)); }
 };
 
@@ -138,14 +138,14 @@ TEST(CvodeIntegrator, RootFindingLocatesHalfLife) {
   class Decay final : public OdeOperator {
    public:
     Eigen::Index size() const override { return 1; }
-    void rhs(double, ConstVectorRef y, VectorRef ydot) const override { ydot[0] = -y[0]; }
+    void rhs(double, const ConstVectorRef& y, VectorRef ydot) const override { ydot[0] = -y[0]; }
   } op;
   OdeIntegratorOptions o;
   o.relative_tolerance = 1e-10;
   o.absolute_tolerance = 1e-14;
   o.linear_solver = LinearSolverKind::dense;
   auto integ = make_cvode_integrator(o);
-  integ->set_root_functions(1, [](double, ConstVectorRef y, VectorRef g) { g[0] = y[0] - 0.5; });
+  integ->set_root_functions(1, [](double, const ConstVectorRef& y, VectorRef g) { g[0] = y[0] - 0.5; });
   integ->init(op, 0.0, Eigen::VectorXd::Ones(1));
   const AdvanceResult r = integ->advance_to(5.0);
   ASSERT_TRUE(r.root_found);
@@ -177,7 +177,7 @@ TEST(CvodeIntegrator, ExceptionsFromTheOperatorPropagateTyped) {
   class Bad final : public OdeOperator {
    public:
     Eigen::Index size() const override { return 1; }
-    void rhs(double t, ConstVectorRef, VectorRef ydot) const override {
+    void rhs(double t, const ConstVectorRef&, VectorRef ydot) const override {
       if (t > 0.5) throw auger::ModelError("bad operator");
       ydot[0] = 1.0;
     }
@@ -191,7 +191,7 @@ TEST(CvodeIntegrator, NanRightHandSideIsANumericalError) {
   class NanOp final : public OdeOperator {
    public:
     Eigen::Index size() const override { return 1; }
-    void rhs(double, ConstVectorRef, VectorRef ydot) const override { ydot[0] = std::nan(""); }
+    void rhs(double, const ConstVectorRef&, VectorRef ydot) const override { ydot[0] = std::nan(""); }
   } op;
   auto integ = make_cvode_integrator();
   integ->init(op, 0.0, Eigen::VectorXd::Zero(1));
@@ -203,7 +203,7 @@ TEST(CvodeIntegrator, SolverFailureIsANumericalErrorWithCvodesMessage) {
   class BlowUp final : public OdeOperator {
    public:
     Eigen::Index size() const override { return 1; }
-    void rhs(double, ConstVectorRef y, VectorRef ydot) const override { ydot[0] = y[0] * y[0]; }
+    void rhs(double, const ConstVectorRef& y, VectorRef ydot) const override { ydot[0] = y[0] * y[0]; }
   } op;
   OdeIntegratorOptions o;
   o.max_steps_per_advance = 2000;

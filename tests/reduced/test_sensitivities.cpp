@@ -20,11 +20,11 @@ class Decay final : public ParametricOdeOperator {
   explicit Decay(bool analytic) : analytic_(analytic) {}
   static constexpr double k = 0.7;
   Eigen::Index size() const override { return 1; }
-  void rhs(double, ConstVectorRef y, VectorRef ydot) const override { ydot[0] = -k * y[0]; }
+  void rhs(double, const ConstVectorRef& y, VectorRef ydot) const override { ydot[0] = -k * y[0]; }
   bool has_jacobian() const override { return analytic_; }
-  void jacobian(double, ConstVectorRef, JacobianSink& j) const override { j.add(0, 0, -k); }
+  void jacobian(double, const ConstVectorRef&, JacobianSink& j) const override { j.add(0, 0, -k); }
   Eigen::Index parameter_count() const override { return 1; }
-  void parameter_derivative(double, ConstVectorRef y, Eigen::Index, VectorRef dfdp) const override { dfdp[0] = -y[0]; }
+  void parameter_derivative(double, const ConstVectorRef& y, Eigen::Index, VectorRef dfdp) const override { dfdp[0] = -y[0]; }
 
  private:
   bool analytic_;
@@ -52,7 +52,7 @@ TEST(Sensitivities, NeedAParametricOperator) {
   class Plain final : public OdeOperator {
    public:
     Eigen::Index size() const override { return 1; }
-    void rhs(double, ConstVectorRef, VectorRef ydot) const override { ydot[0] = 0; }
+    void rhs(double, const ConstVectorRef&, VectorRef ydot) const override { ydot[0] = 0; }
   } op;
   auto integ = make_cvode_integrator();
   integ->init(op, 0.0, Eigen::VectorXd::Zero(1));

@@ -84,15 +84,15 @@ TEST(WheatFlourTruthHoldout, HeldOutRowsAreTheDesignsPreChosenHoldoutPoints) {
   EXPECT_GE(n_held_out, 5U) << "stage " << card_stage << " card";
 }
 
-// Held-out runs: |predicted - DEM| / DEM of the steady mass flow. The issue asks for 3 %.
-// KNOWN FAILURE, disabled so that the default suite stays green, not hidden: the stage-2 card (2^4 factorial + axial
-// points + interactions, 44 fit rows) predicts the five stage-2 held-out runs (rows 30-34) with errors +5.85, +4.80,
-// +2.43, +4.83, -3.78 %: the shape of eta(mu_pw) between the three fitted levels of mu_pw is not quadratic (see
-// docs/reduced-model.md, "Stage 2"). Run it with --gtest_also_run_disabled_tests.
-TEST(WheatFlourTruthHoldout, DISABLED_HeldOutRunsArePredictedWithinTheIssuesTolerance) {
+// Held-out runs: |predicted - DEM| / DEM of the steady mass flow. The issue asks for 3 %. The stage-3 card (design and
+// 21-term closure committed in 371023e before any stage-3 run; 69 fit rows) predicts the six stage-3 held-out runs
+// (rows 70-75, 2 s each, DEM 95 % half widths 0.3-1.3 %) with errors -2.88, -1.01, +2.54, +2.47, -0.09, -0.63 %
+// (docs/reduced-model.md, "Stage 3"). The margin is small (2.88 % against 3 %): a refit on a changed truth table
+// can fail this, and should be looked at, not loosened. Stages 1 and 2 missed it (12.8 %, 5.85 %).
+TEST(WheatFlourTruthHoldout, HeldOutRunsArePredictedWithinTheIssuesTolerance) {
   const auto check = auger::validation::check_held_out_rows(kCard, kTruth, kContacts);
   ASSERT_FALSE(check.fitted.empty());
   auger::validation::print_held_out_rows(check);
-  ASSERT_GE(check.held_out.size(), 5U);
+  ASSERT_GE(check.held_out.size(), 6U);
   EXPECT_LE(check.max_abs_error, 0.03) << "held-out error above the issue's 3 % (see docs/reduced-model.md)";
 }

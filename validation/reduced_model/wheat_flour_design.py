@@ -57,6 +57,10 @@ speed (rows 44, 38: 60 -> 100 r/min +3.5 %; rows 27, 45: 100 -> 140 r/min +5.3 %
 The closure of the stage-3 fit is fixed here, before any stage-3 run: eta affine in the seven factors and in speed,
 + mu_pw^2 + mu_pw^3 + mu_pw x each of the six other factors + the three two-factor interactions among mu_r,pw,
 mu_pp, gamma + speed x mu_pw (21 coefficients). Fit rows: every run row except the stage-3 holdout rows.
+
+Stage 3 outcome (2026-12-19, all 75 rows run): the fixed closure predicts the stage-3 held-out rows 70-75 with
+errors -2.88, -1.01, +2.54, +2.47, -0.09, -0.63 % (max 2.88 %, within the issue's 3 %; docs/reduced-model.md,
+"Stage 3").
 """
 import csv
 import os

@@ -109,17 +109,17 @@ class CompartmentModel final : public ParametricOdeOperator {
   CompartmentModel(const ReducedModelParameters& parameters, SpeedSchedule schedule);
 
   Eigen::Index size() const override { return cell_count_ + 2; }
-  void rhs(double t, ConstVectorRef y, VectorRef ydot) const override;
+  void rhs(double t, const ConstVectorRef& y, VectorRef ydot) const override;
   bool has_jacobian() const override { return true; }
-  void jacobian(double t, ConstVectorRef y, JacobianSink& jacobian) const override;
+  void jacobian(double t, const ConstVectorRef& y, JacobianSink& jacobian) const override;
   JacobianBandwidth bandwidth() const override;
   Eigen::Index parameter_count() const override { return static_cast<Eigen::Index>(sensitivity_parameters_.size()); }
-  void parameter_derivative(double t, ConstVectorRef y, Eigen::Index j, VectorRef dfdp) const override;
+  void parameter_derivative(double t, const ConstVectorRef& y, Eigen::Index j, VectorRef dfdp) const override;
   void set_sensitivity_parameters(std::vector<SensitivityParameter> parameters) {
     sensitivity_parameters_ = std::move(parameters);
   }
   /// d(outflow)/dp_j = F'(m_N) dm_N/dp_j + dF_N/dp_j from the state sensitivities S (size() x parameter_count()).
-  Eigen::VectorXd outflow_gradient(double t, ConstVectorRef y, const Eigen::MatrixXd& state_sensitivities) const;
+  Eigen::VectorXd outflow_gradient(double t, const ConstVectorRef& y, const Eigen::MatrixXd& state_sensitivities) const;
 
   Eigen::Index cell_count() const { return cell_count_; }
   Eigen::Index feed_cell_count() const { return feed_cell_count_; }
@@ -139,16 +139,16 @@ class CompartmentModel final : public ParametricOdeOperator {
   /// eta(phi, n) including the fill slope and the centrifugal roll-off.
   double volumetric_efficiency(double fill, double speed_rpm) const;
   /// Discharge mass flow F_N at (t, y), kg/s.
-  double outflow_kg_s(double t, ConstVectorRef y) const;
+  double outflow_kg_s(double t, const ConstVectorRef& y) const;
   /// Total intake from the hopper at (t, y), kg/s.
-  double intake_kg_s(double t, ConstVectorRef y) const;
+  double intake_kg_s(double t, const ConstVectorRef& y) const;
   /// Sum of cell holdups, kg.
-  double holdup_kg(ConstVectorRef y) const;
+  double holdup_kg(const ConstVectorRef& y) const;
   /// inserted - holdup - discharged, kg (zero up to round-off).
-  double mass_balance_defect_kg(ConstVectorRef y) const;
+  double mass_balance_defect_kg(const ConstVectorRef& y) const;
   /// Steady-state indicator g = rate_tolerance * F_out - sum_i |dm_i/dt| (kg/s): positive once every cell's holdup
   /// changes by less than `relative_rate` of the throughput in total; a root function for CVODE.
-  double steady_state_indicator(double t, ConstVectorRef y, double relative_rate) const;
+  double steady_state_indicator(double t, const ConstVectorRef& y, double relative_rate) const;
 
   /// Fluxes for one speed (exposed for the steady-state solver and tests). All in kg/s, m in kg.
   struct Rates {
@@ -157,8 +157,8 @@ class CompartmentModel final : public ParametricOdeOperator {
   };
   Rates rates_at(double speed_rpm) const;
   /// Cell-holdup part of the right-hand side at a fixed speed (sizes: N); jacobian_cells is N x N.
-  void cell_rhs(const Rates& rates, ConstVectorRef holdup, VectorRef holdup_rate) const;
-  void cell_jacobian(const Rates& rates, ConstVectorRef holdup, Eigen::MatrixXd& jacobian_cells) const;
+  void cell_rhs(const Rates& rates, const ConstVectorRef& holdup, VectorRef holdup_rate) const;
+  void cell_jacobian(const Rates& rates, const ConstVectorRef& holdup, Eigen::MatrixXd& jacobian_cells) const;
 
   /// Single fluxes (kg/s) and their derivatives (1/s) with respect to the holdup they depend on (kg):
   /// forward out of a cell holding m, back-flow out of the downstream cell holding m_downstream, intake of a feed cell.
@@ -168,7 +168,7 @@ class CompartmentModel final : public ParametricOdeOperator {
 
  private:
   template <class AddEntry>
-  void evaluate(const Rates& r, ConstVectorRef holdup, double* holdup_rate, double* inserted_rate,
+  void evaluate(const Rates& r, const ConstVectorRef& holdup, double* holdup_rate, double* inserted_rate,
                 double* discharged_rate, AddEntry* add_entry) const;
 
   ReducedModelParameters parameters_;

@@ -39,12 +39,12 @@ class OdeOperator {
   /// Number of state components.
   virtual Eigen::Index size() const = 0;
   /// ydot = f(t, y); ydot has size() entries and is overwritten.
-  virtual void rhs(double t, ConstVectorRef y, VectorRef ydot) const = 0;
+  virtual void rhs(double t, const ConstVectorRef& y, VectorRef ydot) const = 0;
   /// True when jacobian() is implemented.
   virtual bool has_jacobian() const { return false; }
   /// Adds df/dy at (t, y) into `jacobian` (entries outside bandwidth() must be zero).
   /// The default throws ModelError: operators without an analytic Jacobian use difference quotients.
-  virtual void jacobian(double t, ConstVectorRef y, JacobianSink& jacobian) const;
+  virtual void jacobian(double t, const ConstVectorRef& y, JacobianSink& jacobian) const;
   /// Jacobian half-bandwidths; the default is a full (dense) matrix.
   virtual JacobianBandwidth bandwidth() const { return {size() - 1, size() - 1}; }
 };
@@ -54,7 +54,7 @@ class ParametricOdeOperator : public OdeOperator {
  public:
   virtual Eigen::Index parameter_count() const = 0;
   /// df/dp_j at (t, y), written into dfdp (size() entries, overwritten).
-  virtual void parameter_derivative(double t, ConstVectorRef y, Eigen::Index j, VectorRef dfdp) const = 0;
+  virtual void parameter_derivative(double t, const ConstVectorRef& y, Eigen::Index j, VectorRef dfdp) const = 0;
 };
 
 }  // namespace auger::reduced

@@ -28,7 +28,7 @@ struct OdeIntegratorOptions {
 };
 
 /// g(t, y) -> values; an event is a zero crossing of a component of g. g has the size given to set_root_functions.
-using RootFunction = std::function<void(double t, ConstVectorRef y, VectorRef g)>;
+using RootFunction = std::function<void(double t, const ConstVectorRef& y, VectorRef g)>;
 
 struct AdvanceResult {
   double time_s = 0.0;    ///< where the integrator stopped (t_out, or the root)

@@ -15,7 +15,7 @@ namespace auger::reduced {
 /// CVODE's root finder, e.g. "discharged mass reaches 5 kg" or "outflow reaches 90 % of the steady flow".
 struct SimulationEvent {
   std::string name;
-  std::function<double(double t, ConstVectorRef y)> g;
+  std::function<double(double t, const ConstVectorRef& y)> g;
   int direction = 0;
 };
 
