@@ -447,7 +447,8 @@ std::vector<double> parse_speed_list(const std::string& spec) {
     if (v.size() == 1) {
       out.push_back(v[0]);
     } else if (v.size() == 3 && v[2] > 0 && v[1] >= v[0] && (v[1] - v[0]) / v[2] < 1000) {
-      for (double x = v[0]; x <= v[1] + 1e-9 * v[2]; x += v[2]) out.push_back(x);
+      const auto steps = static_cast<long>(std::floor((v[1] - v[0]) / v[2] + 1e-9));  // < 1000 by the test above
+      for (long k = 0; k <= steps; ++k) out.push_back(v[0] + static_cast<double>(k) * v[2]);
     } else {
       throw InputError("--rpm " + spec, "'" + piece + "' is neither a speed nor START:STOP:STEP", "e.g. --rpm 60:140:20");
     }

@@ -75,6 +75,7 @@ void run_path(const ScreenOptions& o) {
   if (factors.empty())
     throw InputError("doe path", "no --level given", "name the path's factors with their actual levels, e.g. --level G:0.1:0.5");
   std::vector<std::string> names;
+  names.reserve(factors.size());
   for (const auto& f : factors) names.push_back(f.name);
   stats::SteepestPathOptions opt;
   opt.base_factor = o.base.empty() ? names.front() : o.base;

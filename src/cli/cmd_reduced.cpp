@@ -92,7 +92,7 @@ void require_charts(const ReducedCliOptions& o) {
 }
 
 std::filesystem::path prepare_out_dir(const std::string& dir) {
-  const std::filesystem::path d(dir);
+  std::filesystem::path d(dir);
   std::error_code ec;
   std::filesystem::create_directories(d, ec);
   if (ec) throw IoError("cannot create output directory '" + dir + "': " + ec.message() + " (fix: choose a writable path)");
@@ -371,6 +371,7 @@ void run_fit(const ReducedCliOptions& o) {
   const auto vel = optional_numeric_column(table, "axial_velocity_m_s", n_rows);
   const auto back = optional_numeric_column(table, "backflow_kg_s", n_rows);
   std::vector<std::vector<double>> contacts;
+  contacts.reserve(contact_names.size());
   for (const auto& c : contact_names) contacts.push_back(table.numeric_column(c));
   calib::DemTable dem, holdout;
   dem.contact_parameter_names = holdout.contact_parameter_names = contact_names;
@@ -383,8 +384,13 @@ void run_fit(const ReducedCliOptions& o) {
     ob.axial_velocity_m_s = vel[i];
     ob.backflow_kg_s = back[i];
     for (const auto& c : contacts) ob.contact_parameters.push_back(c[i]);
-    (held_out[i] ? holdout : dem).rows.push_back(ob);
-    (held_out[i] ? held_rows : fitted_rows).push_back(i + 1);
+    if (held_out[i]) {
+      holdout.rows.push_back(ob);
+      held_rows.push_back(i + 1);
+    } else {
+      dem.rows.push_back(ob);
+      fitted_rows.push_back(i + 1);
+    }
   }
   const auto result = calib::calibrate_reduced_model(dem, setup);
   calib::ReducedModelCard card = calib::card_from_calibration(result, contact_names);
@@ -473,6 +479,7 @@ void run_fit(const ReducedCliOptions& o) {
       target.y.push_back(q[i]);
       target.y_error.push_back(std::isfinite(ci[i]) ? ci[i] : 0.0);
       std::vector<double> point;
+      point.reserve(contacts.size());
       for (const auto& c : contacts) point.push_back(c[i]);
       if (std::find(points.begin(), points.end(), point) == points.end()) points.push_back(point);
     }

@@ -2,12 +2,15 @@
 // 0 success, 1 numerical/model failure, 2 bad input or usage, 3 file-system error, 70 internal error.
 #include <CLI/CLI.hpp>
 
+#include <cstdio>
 #include <iostream>
 
 #include "auger/core/error.hpp"
 #include "command.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+
+int run(int argc, char** argv) {
   CLI::App app{"auger: screw-conveyor DEM, reduced model, DOE/RSM calibration and discrepancy analysis.\n"
                "Main job: `auger study` (the reference study re-analysed into a report directory)."};
   app.set_version_flag("--version", std::string("auger ") + AUGER_VERSION);
@@ -34,4 +37,15 @@ int main(int argc, char** argv) {
     return 70;
   }
   return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {  // setting up the commands threw before run's handlers (e.g. out of memory)
+    std::fputs("auger: internal error while starting (please report this with the command line used)\n", stderr);
+    return 70;
+  }
 }

@@ -146,9 +146,15 @@ BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_
       }
     }
     std::size_t total = 0, solid = 0;
-    for (double z = core_lo + 0.5 * h; z < core_hi; z += h) {
-      for (double y = -core_r + 0.5 * h; y < core_r; y += h) {
-        for (double x = -core_r + 0.5 * h; x < core_r; x += h) {
+    // Probe lattice of spacing h, cell centres (integer counters: no drift of a summed float counter).
+    const auto cells = [h](double extent) { return static_cast<long>(std::ceil(extent / h - 0.5)); };
+    const long nz = cells(core_hi - core_lo), nxy = cells(2.0 * core_r);
+    for (long kz = 0; kz < nz; ++kz) {
+      const double z = core_lo + (static_cast<double>(kz) + 0.5) * h;
+      for (long ky = 0; ky < nxy; ++ky) {
+        const double y = -core_r + (static_cast<double>(ky) + 0.5) * h;
+        for (long kx = 0; kx < nxy; ++kx) {
+          const double x = -core_r + (static_cast<double>(kx) + 0.5) * h;
           if (x * x + y * y > core_r * core_r) continue;
           ++total;
           const Vec3 q{x, y, z};

@@ -8,7 +8,7 @@
 
 namespace auger::dem {
 
-CrossingCounter::CrossingCounter(const Vec3& point, const Vec3& normal, double period_m, Annulus annulus)
+CrossingCounter::CrossingCounter(const Vec3& point, const Vec3& normal, double period_m, const Annulus& annulus)
     : point_(point), normal_(normalized_or_zero(normal)), period_(period_m), annulus_(annulus) {
   if (norm2(normal_) == 0.0) throw InputError("crossing counter", "zero plane normal", "give a non-zero normal");
   if (period_m < 0.0) throw InputError("crossing counter", "period " + format_value(period_m) + " m", "give >= 0");

@@ -115,7 +115,8 @@ TriangleMesh ShellCylinderWall::tessellate(int angular_segments, int axial_segme
       const double s_mid = axial_min_ + (axial_max_ - axial_min_) * (k + 0.5) / nz;
       const double theta_mid = -std::numbers::pi + 2.0 * std::numbers::pi * (j + 0.5) / na;
       if (in_window(s_mid, theta_mid)) continue;
-      const std::size_t a = static_cast<std::size_t>(k * na + j), b = static_cast<std::size_t>(k * na + (j + 1) % na);
+      const auto nk = static_cast<std::size_t>(k) * static_cast<std::size_t>(na);
+      const std::size_t a = nk + static_cast<std::size_t>(j), b = nk + static_cast<std::size_t>((j + 1) % na);
       const std::size_t c = a + static_cast<std::size_t>(na), e = b + static_cast<std::size_t>(na);
       mesh.triangles.push_back({a, b, e});
       mesh.triangles.push_back({a, e, c});

@@ -119,11 +119,9 @@ void minimise_on_segment(const HelixProblem& p, double ye, double ya, double yb,
     // Convex piece with a sign change of F': bracketed Newton (bisection when a step leaves the bracket).
     double lo = breaks[i], hi = breaks[i + 1];
     double y = lo - dval[i] * (hi - lo) / (dval[i + 1] - dval[i]);
-    double fy = infinity;
-    for (int iter = 0; iter < 100; ++iter) {
+    for (int iter = 0; iter < 100; ++iter) {  // Newton on F'(y) = 0; F itself is evaluated at the final y below
       const CrossTerm c = cross_term(p.r, p.rs, p.ro, y);
       const double dy = y - ye;
-      fy = c.g + p.b2 * dy * dy;
       const double d1 = c.dg + 2.0 * p.b2 * dy;
       const double d2 = c.d2g + 2.0 * p.b2;
       if (d1 < 0.0) {
@@ -139,11 +137,9 @@ void minimise_on_segment(const HelixProblem& p, double ye, double ya, double yb,
       y = next;
       if (step <= 1e-15 * (1.0 + std::abs(y)) || hi - lo <= 4e-16 * (1.0 + std::abs(y))) break;
     }
-    {
-      const CrossTerm cf = cross_term(p.r, p.rs, p.ro, y);
-      const double dyf = y - ye;
-      fy = cf.g + p.b2 * dyf * dyf;
-    }
+    const CrossTerm cf = cross_term(p.r, p.rs, p.ro, y);
+    const double dyf = y - ye;
+    const double fy = cf.g + p.b2 * dyf * dyf;
     if (fy < f_best) {
       f_best = fy;
       y_best = y;

@@ -188,8 +188,8 @@ const char* axis_name(int axis) { return axis == 0 ? "x" : (axis == 1 ? "y" : "z
 
 }  // namespace
 
-RateInserter::RateInserter(const Simulation& simulation, RateInsertionSettings settings)
-    : settings_(std::move(settings)), rng_(settings_.seed) {
+RateInserter::RateInserter(const Simulation& simulation, const RateInsertionSettings& settings)
+    : settings_(settings), rng_(settings_.seed) {
   RateInsertionSettings& s = settings_;
   const bool by_count = s.particles_per_s > 0.0, by_mass = s.mass_kg_per_s > 0.0;
   if (by_count == by_mass || !std::isfinite(s.particles_per_s) || !std::isfinite(s.mass_kg_per_s) ||

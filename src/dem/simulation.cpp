@@ -33,7 +33,7 @@ std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
 
 }  // namespace
 
-Simulation::Simulation(SimulationSettings settings) : settings_(std::move(settings)) {
+Simulation::Simulation(const SimulationSettings& settings) : settings_(settings) {
   if (!(settings_.rayleigh_fraction > 0.0 && settings_.rayleigh_fraction <= 0.5)) {
     throw InputError("DEM settings", "Rayleigh fraction " + format_value(settings_.rayleigh_fraction),
                      "give a fraction of the Rayleigh time in (0, 0.5]; 0.1 to 0.2 is usual");

@@ -168,6 +168,7 @@ class PrivateXServer {
     // descriptor is closed, so the server holds none of this process's files or pipes.
     std::vector<std::string> args = {xvfb, "-displayfd", "4", "-screen", "0", "2560x2048x24", "-nolisten", "tcp"};
     std::vector<char*> argv;
+    argv.reserve(args.size() + 1);
     for (auto& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
     const int dev_null = ::open("/dev/null", O_RDONLY | O_CLOEXEC);
@@ -429,7 +430,7 @@ std::string ensure_render_display() {
   if (!server.display().empty()) return server.display();
   const char* env = std::getenv("DISPLAY");
   if (env != nullptr && *env != '\0' && display_reachable(env)) return env;
-  const std::string display = server.start();
+  std::string display = server.start();
   ::setenv("DISPLAY", display.c_str(), 1);
   return display;
 }
@@ -691,6 +692,7 @@ std::vector<RunFrame> list_run_frames(const fs::path& run_dir) {
     }
   }
   std::vector<RunFrame> out;
+  out.reserve(frames.size());
   for (auto& [index, f] : frames) out.push_back(f);
   return out;
 }

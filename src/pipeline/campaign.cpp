@@ -281,6 +281,7 @@ CampaignOutcome run_campaign(const CampaignCard& card, Evaluator& evaluator, con
     for (const auto& f : card.factors)
       if (f.name == n) sel.push_back(&f);
   std::vector<stats::Factor> path_factors;
+  path_factors.reserve(sel.size());
   for (auto* f : sel) path_factors.push_back({f->name, f->low, f->high, f->unit});
   const Eigen::VectorXd coef = stats::screening_coefficients(out.screening, out.selected);
   Eigen::Index base_idx = 0;
@@ -351,7 +352,7 @@ CampaignOutcome run_campaign(const CampaignCard& card, Evaluator& evaluator, con
     out.notes.push_back("path: the centre is the best step and the step before it leaves the allowed range; the centre bounds the design");
   }
   Eigen::VectorXd upper_nb = out.best_step + 1 < static_cast<int>(out.path.size())
-                                 ? out.path[static_cast<std::size_t>(out.best_step + 1)].actual
+                                 ? out.path[static_cast<std::size_t>(out.best_step) + 1].actual
                                  : bp.actual;
   if (out.best_step + 1 >= static_cast<int>(out.path.size()))
     out.notes.push_back("path: the best step is the last one evaluated (target not bracketed within max_steps or the allowed range); "

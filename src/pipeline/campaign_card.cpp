@@ -121,7 +121,7 @@ std::filesystem::path beside_card(const std::string& source, const std::string& 
 }
 /// A model file (case card, reduced card) named relative to the campaign card; may live in a sibling directory.
 std::filesystem::path model_file(const std::string& source, const std::string& name) {
-  const std::filesystem::path rel(name);
+  std::filesystem::path rel(name);
   if (rel.is_absolute()) return rel;
   return std::filesystem::path(source).parent_path() / rel;
 }

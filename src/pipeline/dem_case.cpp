@@ -733,6 +733,7 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
     }
   };
   std::vector<std::thread> pool;
+  pool.reserve(static_cast<std::size_t>(out.jobs));
   for (int j = 0; j < out.jobs; ++j) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   for (const auto& e : errors) {

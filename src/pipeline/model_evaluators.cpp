@@ -78,7 +78,7 @@ std::vector<std::string> dem_parameter_names() {
           "pp_rolling_damping_ratio", "pw_rolling_damping_ratio"};
 }
 
-DemEvaluator::DemEvaluator(const fs::path& case_card, std::vector<std::string> parameter_names, CohesionScalingRule scaling)
+DemEvaluator::DemEvaluator(const fs::path& case_card, const std::vector<std::string>& parameter_names, CohesionScalingRule scaling)
     : scaling_(std::move(scaling)) {
   if (!fs::exists(case_card))
     throw InputError("DEM evaluator", "case card '" + case_card.string() + "' does not exist",
@@ -187,8 +187,9 @@ std::string contact_of(const calib::ReducedModelCard& card, const std::string& n
 }
 }  // namespace
 
-ReducedEvaluator::ReducedEvaluator(calib::ReducedModelCard card, std::string card_text, std::vector<std::string> parameter_names,
-                                   Closure closure, std::string closure_id, std::vector<std::string> closure_inputs)
+ReducedEvaluator::ReducedEvaluator(calib::ReducedModelCard card, const std::string& card_text,
+                                   const std::vector<std::string>& parameter_names, Closure closure,
+                                   const std::string& closure_id, std::vector<std::string> closure_inputs)
     : card_(std::move(card)), closure_(std::move(closure)), closure_inputs_(std::move(closure_inputs)) {
   auto accepted = reduced_parameter_names();
   accepted.insert(accepted.end(), closure_inputs_.begin(), closure_inputs_.end());
@@ -201,13 +202,13 @@ ReducedEvaluator::ReducedEvaluator(calib::ReducedModelCard card, std::string car
   version_ = "reduced-steady-1;card=" + sha256_hex(card_text) + (closure_id.empty() ? "" : ";closure=" + closure_id);
 }
 
-ReducedEvaluator ReducedEvaluator::from_card_file(const fs::path& card, std::vector<std::string> parameter_names) {
+ReducedEvaluator ReducedEvaluator::from_card_file(const fs::path& card, const std::vector<std::string>& parameter_names) {
   if (!fs::exists(card))
     throw InputError("reduced evaluator", "model card '" + card.string() + "' does not exist",
                      "name an existing reduced-model card (models/reduced/*.toml) in the campaign card's [reduced] card");
   const std::string text = io::read_file(card, 1u << 20);
   auto parsed = calib::read_reduced_model_card(card);
-  return ReducedEvaluator(std::move(parsed), text, std::move(parameter_names));
+  return ReducedEvaluator(std::move(parsed), text, parameter_names);
 }
 
 reduced::ReducedModelParameters ReducedEvaluator::parameters_for(const EvaluationInput& input) const {

@@ -46,6 +46,7 @@ std::vector<std::string> MpiSession::all_gather(const std::string& text) {
   std::string all(static_cast<std::size_t>(total), '\0');
   MPI_Allgatherv(text.data(), mine, MPI_CHAR, all.data(), lengths.data(), offsets.data(), MPI_CHAR, MPI_COMM_WORLD);
   std::vector<std::string> out;
+  out.reserve(static_cast<std::size_t>(size_));
   for (int r = 0; r < size_; ++r)
     out.push_back(all.substr(static_cast<std::size_t>(offsets[static_cast<std::size_t>(r)]),
                              static_cast<std::size_t>(lengths[static_cast<std::size_t>(r)])));

@@ -883,6 +883,7 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
     if (std::find(red_speeds.begin(), red_speeds.end(), v) == red_speeds.end()) red_speeds.push_back(v);
   std::sort(red_speeds.begin(), red_speeds.end());
   std::vector<double> red_flow;
+  red_flow.reserve(red_speeds.size());
   for (double v : red_speeds) red_flow.push_back(reduced_at(v));
   {
     io::CsvWriter w({"rpm", "dem_kg_s", "dem_ci95_kg_s", "reduced_kg_s", "reduced_error_percent"});

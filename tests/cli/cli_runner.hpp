@@ -17,7 +17,7 @@ struct CliResult {
 };
 
 inline std::filesystem::path scratch_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("auger_cli_" + name);
+  auto d = std::filesystem::temp_directory_path() / ("auger_cli_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;

@@ -29,8 +29,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// A fresh directory per test and name: the test's own name is part of it, so that tests running at the same time
+// (ctest -j) never share one (two tests that call check_restart on the same case once clobbered each other's).
 fs::path scratch(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("auger_conveyor_restart_" + name);
+  const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::string owner = test != nullptr ? std::string(test->name()) + "_" : std::string();
+  auto d = fs::temp_directory_path() / ("auger_conveyor_restart_" + owner + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -1,6 +1,7 @@
 // DEM case cards: loading the shipped cards, the study geometry card's values in the case, errors for bad cards,
 // a tiny periodic run writing its record (JSON + CSV), VTK frames and .pvd, and nothing left on failure.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -17,7 +18,7 @@ namespace {
 const fs::path models = fs::path(AUGER_SOURCE_DIR) / "models";
 
 fs::path scratch(const std::string& name) {
-  auto d = fs::temp_directory_path() / ("auger_dem_case_" + name);
+  auto d = fs::temp_directory_path() / ("auger_dem_case_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

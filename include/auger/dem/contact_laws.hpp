@@ -231,11 +231,12 @@ inline bool mindlin_deresiewicz_increment(Vec3& load, Vec3& turning, Vec3& secon
   }
   const double theta = std::cbrt(std::clamp(1.0 - used, 0.0, 1.0));
   load += step * (8.0 * g_eff_pa * contact_radius_m * theta);
-  if (stage == Stage::unloading && norm2(turning - load) >= 4.0 * norm2(turning)) {
-    stage = Stage::loading;  // reached −T*: the virgin curve in the opposite direction
-  } else if (stage == Stage::reloading && norm2(load - second_turning) >= norm2(turning - second_turning)) {
-    stage = Stage::loading;  // back at T*: the virgin curve again (Masing memory rule)
-  }
+  // Unloading that reaches −T* (the virgin curve in the opposite direction), or reloading back at T* (the virgin
+  // curve again, Masing's memory rule), continues on the loading curve.
+  const bool reached_minus_turning = stage == Stage::unloading && norm2(turning - load) >= 4.0 * norm2(turning);
+  const bool back_at_turning =
+      stage == Stage::reloading && norm2(load - second_turning) >= norm2(turning - second_turning);
+  if (reached_minus_turning || back_at_turning) stage = Stage::loading;
   const double length2 = norm2(load);
   if (length2 >= sliding_limit_n * sliding_limit_n) {
     load *= sliding_limit_n / std::sqrt(length2);

@@ -26,7 +26,7 @@ struct CrossingAnnulus {
 class CrossingCounter {
  public:
   using Annulus = CrossingAnnulus;
-  CrossingCounter(const Vec3& point, const Vec3& normal, double period_m = 0.0, Annulus annulus = Annulus());
+  CrossingCounter(const Vec3& point, const Vec3& normal, double period_m = 0.0, const Annulus& annulus = Annulus());
   void update(const ParticleArrays& particles, const std::vector<unsigned char>* active_by_id = nullptr);
   /// The particle's next position starts a new track (it was teleported: parked, recycled, inserted).
   void forget(std::uint32_t id);

@@ -92,7 +92,7 @@ class RateInserter {
  public:
   /// Validates the settings against the simulation (region inside its box, one positive rate, density with
   /// a mass rate, region large enough for the smallest particle); throws InputError naming key and value.
-  RateInserter(const Simulation& simulation, RateInsertionSettings settings);
+  RateInserter(const Simulation& simulation, const RateInsertionSettings& settings);
   /// Inserts what is due at `time_s` (default: the simulation's time); returns what this call did.
   InsertionReport update(Simulation& simulation);
   InsertionReport update(Simulation& simulation, double time_s);

@@ -40,7 +40,7 @@ struct WallLoad {
 
 class Simulation {
  public:
-  explicit Simulation(SimulationSettings settings);
+  explicit Simulation(const SimulationSettings& settings);
 
   /// Adds a material; returns its index.
   int add_material(const Material& material);

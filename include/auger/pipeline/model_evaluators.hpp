@@ -41,7 +41,7 @@ class DemEvaluator : public Evaluator {
  public:
   /// Loads the case card (throws InputError when it or a card it names is missing or bad). `parameter_names`:
   /// the names the campaign will pass (checked now).
-  DemEvaluator(const std::filesystem::path& case_card, std::vector<std::string> parameter_names, CohesionScalingRule scaling = {});
+  DemEvaluator(const std::filesystem::path& case_card, const std::vector<std::string>& parameter_names, CohesionScalingRule scaling = {});
   std::string backend() const override { return "dem"; }
   /// "dem-conveyor-1;case=<sha256 of the case, geometry and material card texts>;scaling=...;threads=..."
   std::string version() const override { return version_; }
@@ -74,9 +74,9 @@ class ReducedEvaluator : public Evaluator {
   /// it is called after the direct names are applied; `closure_id` identifies it in the cache key.
   using Closure = std::function<void(reduced::ReducedModelParameters&, const EvaluationInput&)>;
   /// `parameter_names`: the names the campaign passes; each must be a direct name or listed in `closure_inputs`.
-  ReducedEvaluator(calib::ReducedModelCard card, std::string card_text, std::vector<std::string> parameter_names,
-                   Closure closure = {}, std::string closure_id = {}, std::vector<std::string> closure_inputs = {});
-  static ReducedEvaluator from_card_file(const std::filesystem::path& card, std::vector<std::string> parameter_names);
+  ReducedEvaluator(calib::ReducedModelCard card, const std::string& card_text, const std::vector<std::string>& parameter_names,
+                   Closure closure = {}, const std::string& closure_id = {}, std::vector<std::string> closure_inputs = {});
+  static ReducedEvaluator from_card_file(const std::filesystem::path& card, const std::vector<std::string>& parameter_names);
   std::string backend() const override { return "reduced"; }
   std::string version() const override { return version_; }
   EvaluationResult evaluate(const EvaluationInput& input) override;
