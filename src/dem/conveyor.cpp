@@ -945,6 +945,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     if (observer.on_output) {
       ConveyorFrame frame;
       frame.time_s = sim.time_s();
+      frame.run_start_s = t0;
       frame.index = output_index;
       frame.particles = &sim.particles();
       frame.active_by_id = &active;

@@ -579,9 +579,9 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
         char buffer[160];
         if (f.last_sample != nullptr) {
           std::snprintf(buffer, sizeof buffer, "t = %.4g s of %.4g s, mass flow %.4g kg/s, fill ratio %.3g",
-                        f.time_s, cc.duration_s, f.last_sample->mass_flow_kg_s, f.last_sample->fill_ratio);
+                        f.time_s - f.run_start_s, cc.duration_s, f.last_sample->mass_flow_kg_s, f.last_sample->fill_ratio);
         } else {
-          std::snprintf(buffer, sizeof buffer, "t = %.4g s of %.4g s", f.time_s, cc.duration_s);
+          std::snprintf(buffer, sizeof buffer, "t = %.4g s of %.4g s", f.time_s - f.run_start_s, cc.duration_s);
         }
         const std::string line = buffer;
         options.progress(line);

@@ -165,7 +165,8 @@ OverlapStatistics conveyor_overlaps(const ParticleArrays& particles, const std::
 
 /// What the driver shows its observer at every output step.
 struct ConveyorFrame {
-  double time_s = 0.0;
+  double time_s = 0.0;                         ///< simulation time (placement and settling included)
+  double run_start_s = 0.0;                    ///< simulation time at which run.duration_s starts counting
   std::size_t index = 0;                       ///< output step counter
   const ParticleArrays* particles = nullptr;
   const std::vector<unsigned char>* active_by_id = nullptr;  ///< 1 = in the system
