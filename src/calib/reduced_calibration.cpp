@@ -52,6 +52,13 @@ void require_enabled(const reduced::ReducedModelParameters& p, CalibratedParamet
   }
 }
 
+// (c_j - c_j,ref) / c_j,scale of contact j (reference 0 and scale 1 where the setup has none).
+double normalised_contact(const CalibrationSetup& setup, const std::vector<double>& contacts, std::size_t j) {
+  const double ref = j < setup.contact_reference.size() ? setup.contact_reference[j] : 0.0;
+  const double scale = j < setup.contact_scale.size() ? setup.contact_scale[j] : 1.0;
+  return (contacts.at(j) - ref) / scale;
+}
+
 // Every contact index a closure's terms use (with repeats).
 std::vector<std::size_t> closure_contacts(const ParameterClosure& c) {
   std::vector<std::size_t> all = c.contact_terms;
@@ -178,11 +185,7 @@ reduced::ReducedModelParameters apply_closures(const CalibrationSetup& setup, co
   reduced::ReducedModelParameters p = setup.base;
   Eigen::Index k = 0;
   const double x_speed = speed_rpm / setup.reference_speed_rpm - 1.0;
-  auto normalised = [&](std::size_t i) {
-    const double ref = i < setup.contact_reference.size() ? setup.contact_reference[i] : 0.0;
-    const double scale = i < setup.contact_scale.size() ? setup.contact_scale[i] : 1.0;
-    return (contacts.at(i) - ref) / scale;
-  };
+  auto normalised = [&](std::size_t j) { return normalised_contact(setup, contacts, j); };
   for (const ParameterClosure& c : setup.closures) {
     double value = x[k++];
     if (c.speed_term) value += x[k++] * x_speed;
@@ -229,10 +232,8 @@ reduced::ReducedModelParameters CalibrationResult::model_parameters(const std::v
     }
     k += c.contact_terms.size() + c.square_terms.size() + c.product_terms.size() + c.cube_terms.size();
     // s_eta(contacts) = c_speed + sum_j c_speed,j x_j: the speed slope at this contact point
-    for (std::size_t j : c.speed_contact_terms) {
-      const double u = (contacts.at(j) - setup.contact_reference.at(j)) / setup.contact_scale.at(j);
-      p.efficiency_speed_slope += coefficients[k++].estimate * u;
-    }
+    for (std::size_t j : c.speed_contact_terms)
+      p.efficiency_speed_slope += coefficients[k++].estimate * normalised_contact(setup, contacts, j);
   }
   return p;
 }

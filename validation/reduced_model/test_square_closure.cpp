@@ -35,6 +35,19 @@ CalibrationSetup quadratic_setup() {
   return s;
 }
 
+// The card written from a one-contact (friction_pw) fit gives the fit's steady flows at each speed and contact value.
+void expect_card_reproduces_fit(const auger::calib::CalibrationResult& fit, const std::vector<double>& speeds_rpm,
+                                const std::vector<double>& friction_pw) {
+  const auto card = auger::calib::card_from_calibration(fit, {"friction_pw"});
+  for (double rpm : speeds_rpm) {
+    for (double x : friction_pw) {
+      const double direct = auger::reduced::predict_steady_mass_flow(fit.parameters_at(rpm, {x}), rpm);
+      const auto p = auger::calib::resolve_card_parameters(card, {{"friction_pw", x}});
+      EXPECT_NEAR(auger::reduced::predict_steady_mass_flow(p, rpm), direct, 1e-12) << rpm << " " << x;
+    }
+  }
+}
+
 }  // namespace
 
 TEST(SquareClosure, CardCarriesAndResolvesASquareTerm) {
@@ -72,14 +85,7 @@ TEST(SquareClosure, CalibrationRecoversAPlantedCurvatureAndTheCardReproducesIt) 
   EXPECT_EQ(fit.coefficients[3].name, "volumetric_efficiency.friction_pw^2");
   for (int i = 0; i < 4; ++i) EXPECT_NEAR(fit.coefficients[static_cast<std::size_t>(i)].estimate, planted[i], 5e-3) << i;
   // The card written from the fit gives the fit's flows at every speed and contact point.
-  const auto card = auger::calib::card_from_calibration(fit, {"friction_pw"});
-  for (double rpm : {60.0, 110.0}) {
-    for (double x : {-0.8, 0.3}) {
-      const double direct = auger::reduced::predict_steady_mass_flow(fit.parameters_at(rpm, {x}), rpm);
-      const auto p = auger::calib::resolve_card_parameters(card, {{"friction_pw", x}});
-      EXPECT_NEAR(auger::reduced::predict_steady_mass_flow(p, rpm), direct, 1e-12) << rpm << " " << x;
-    }
-  }
+  expect_card_reproduces_fit(fit, {60.0, 110.0}, {-0.8, 0.3});
   // An affine closure cannot carry the curvature: its weighted residual is far above the quadratic one's.
   CalibrationSetup affine = truth;
   affine.closures[0].square_terms.clear();
@@ -153,14 +159,7 @@ TEST(SquareClosure, CalibrationRecoversAPlantedCubeAndSpeedInteractionAndTheCard
   EXPECT_EQ(fit.coefficients[5].name, "volumetric_efficiency.speed*friction_pw");
   // sd 1e-4 kg/s on ~0.6 kg/s: coefficients to ~1e-3 of their size (as above); 5e-3 is far below every planted term.
   for (int i = 0; i < 6; ++i) EXPECT_NEAR(fit.coefficients[static_cast<std::size_t>(i)].estimate, planted[i], 5e-3) << i;
-  const auto card = auger::calib::card_from_calibration(fit, {"friction_pw"});
-  for (double rpm : {60.0, 125.0}) {
-    for (double x : {-0.8, 0.3, 0.9}) {
-      const double direct = auger::reduced::predict_steady_mass_flow(fit.parameters_at(rpm, {x}), rpm);
-      const auto p = auger::calib::resolve_card_parameters(card, {{"friction_pw", x}});
-      EXPECT_NEAR(auger::reduced::predict_steady_mass_flow(p, rpm), direct, 1e-12) << rpm << " " << x;
-    }
-  }
+  expect_card_reproduces_fit(fit, {60.0, 125.0}, {-0.8, 0.3, 0.9});
   // Without the speed x contact term the planted interaction is left in the residuals.
   CalibrationSetup without = truth;
   without.closures[0].speed_contact_terms.clear();
