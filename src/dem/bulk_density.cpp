@@ -2,6 +2,7 @@
 #include "auger/dem/bulk_density.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -45,7 +46,8 @@ double sphere_fraction_below(double centre_z_m, double radius_m, double plane_z_
   return cap * cap * (3.0 * radius_m - cap) / (4.0 * radius_m * radius_m * radius_m);
 }
 
-BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_density_kg_m3, std::uint64_t seed) {
+BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_density_kg_m3, std::uint64_t seed,
+                                      const FillTestProgress& progress, double progress_interval_s) {
   check_case(c);
   if (!(particle_density_kg_m3 > 0.0) || !std::isfinite(particle_density_kg_m3)) {
     throw InputError("fill-and-scrape", "particle density " + format_value(particle_density_kg_m3) + " kg/m^3",
@@ -104,14 +106,26 @@ BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_
   const auto steps_per_check = static_cast<std::size_t>(std::ceil(check_every / sim.time_step_s()));
   const double mean_mass = particle_density_kg_m3 * sphere_volume;
   const double mean_radius = 0.5 * (a + b);
+  const double stop_energy_j = c.settle_energy_ratio * mean_mass * g * mean_radius;  // per sphere
+  if (progress) {
+    progress("poured " + std::to_string(result.poured) + " spheres; settling (at least " +
+             format_value(1.5 * fall_time) + " s, at most " + format_value(c.settle_time_max_s) +
+             " s simulated; dt " + format_value(sim.time_step_s()) + " s)");
+  }
+  using clock = std::chrono::steady_clock;
+  auto last_report = clock::now();
   // Settle: at least the free-fall time of the column, then until the kinetic energy per sphere is small.
   while (sim.time_s() < c.settle_time_max_s) {
     sim.run_steps(steps_per_check);
-    if (sim.time_s() > 1.5 * fall_time &&
-        sim.kinetic_energy_j() / static_cast<double>(result.poured) < c.settle_energy_ratio * mean_mass * g * mean_radius) {
-      break;
+    const double energy_per_sphere = sim.kinetic_energy_j() / static_cast<double>(result.poured);
+    if (sim.time_s() > 1.5 * fall_time && energy_per_sphere < stop_energy_j) break;
+    if (progress && std::chrono::duration<double>(clock::now() - last_report).count() >= progress_interval_s) {
+      last_report = clock::now();
+      progress("settling: t = " + format_value(sim.time_s()) + " s, kinetic energy per sphere " +
+               format_value(energy_per_sphere) + " J (settled below " + format_value(stop_energy_j) + " J)");
     }
   }
+  if (progress) progress("settled at t = " + format_value(sim.time_s()) + " s; scraping the rim");
   // Scrape: remove the collar, sweep a blade from one side of the rim to the other, level with the rim.
   collar_wall->set_enabled(false);
   const double blade_half_height = 0.5 * (collar + 4.0 * rmax);
@@ -322,8 +336,14 @@ DensityRootResult find_particle_density_root(const std::function<double(double)>
 DensitySearchResult search_particle_density(const BulkDensityCase& c, const DensitySearchOptions& o) {
   if (o.seeds < 2) throw InputError("--seeds", std::to_string(o.seeds) + " seeds", "use at least 2 for an uncertainty");
   DensitySearchResult r;
+  // Lines from inside one fill test (minutes each with small spheres) carry the test's number.
+  auto within_test = [&](const std::string& label) -> FillTestProgress {
+    if (!o.progress) return {};
+    return [&o, label](const std::string& line) { o.progress(label + ": " + line); };
+  };
   auto fill_test = [&](double rho_p) {
-    const BulkDensityResult t = run_fill_and_scrape(c, rho_p, c.seed);
+    const BulkDensityResult t = run_fill_and_scrape(c, rho_p, c.seed,
+                                                    within_test("fill test " + std::to_string(r.evaluations + 1)));
     ++r.evaluations;
     if (o.progress) {
       o.progress("fill test " + std::to_string(r.evaluations) + ": particle density " + format_value(rho_p) +
@@ -358,7 +378,8 @@ DensitySearchResult search_particle_density(const BulkDensityCase& c, const Dens
   // Uncertainty: repeat at the result with other seeds (the packing varies from pour to pour).
   std::vector<double> phi{r.bulk_density_kg_m3 / best};
   for (int s = 1; s < o.seeds; ++s) {
-    const BulkDensityResult t = run_fill_and_scrape(c, best, c.seed + 7919u * static_cast<std::uint64_t>(s));
+    const BulkDensityResult t = run_fill_and_scrape(c, best, c.seed + 7919u * static_cast<std::uint64_t>(s),
+                                                    within_test("repeat " + std::to_string(s)));
     phi.push_back(t.packing_fraction);
     if (o.progress) {
       o.progress("repeat " + std::to_string(s) + ": bulk " + format_value(t.bulk_density_kg_m3) + " kg/m^3 (phi " +

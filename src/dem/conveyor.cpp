@@ -203,7 +203,7 @@ void validate_conveyor_case(const ConveyorCase& c) {
             "use 1..20 pitches");
     require(c.prefill_fill_level == 0.0, "prefill.fill_level", c.prefill_fill_level,
             "the pre-fill is for the full conveyor; the periodic slice is filled by periodic.fill_level: set 0");
-    require(c.fill_level > 0.0 && c.fill_level <= 1.0, "periodic.fill_level", c.fill_level, "give 0 < fill <= 1");
+    require(c.fill_level > 0.0 && c.fill_level <= 1.5, "periodic.fill_level", c.fill_level, "give 0 < fill <= 1.5");
     require(periodic_length(c) > 2.0 * (2.0 * c.particles.radius_max_m) * 2.0, "periodic.pitches",
             periodic_length(c), "the periodic length must exceed four particle diameters");
   } else {
@@ -530,6 +530,17 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     }
     result.achieved_fill_level = result.ledger.inserted_mass_kg() /
                                  (c.bulk_density_kg_m3 * free_volume_per_pitch * c.periodic_pitches);
+    // Placement by settled rounds reaches the loose packing and somewhat beyond; a fill it cannot reach is an
+    // error, not a silently emptier slice (one sphere of slack for the rounding of the count).
+    if (sim.particles().size() + std::max<std::size_t>(1, target_count / 100) < target_count) {
+      throw InputError("conveyor case: periodic.fill_level",
+                       "fill " + format_value(c.fill_level) + " not reached: " +
+                           std::to_string(sim.particles().size()) + " of " + std::to_string(target_count) +
+                           " spheres placed (fill " + format_value(result.achieved_fill_level) +
+                           ") by 30 rounds of random placement with settling",
+                       "give a fill of at most " + format_value(result.achieved_fill_level) +
+                           ", or smaller particles");
+    }
   }
 
   // --- factory (full) -------------------------------------------------------------------------------------------

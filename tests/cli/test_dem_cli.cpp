@@ -77,9 +77,9 @@ TEST(DemCli, SetOverridesReachTheRecordAndBadKeysExitWithTwo) {
   const auto bad = run_auger("dem run " + cases + "tiny_periodic.toml --set particle_particle.fricton=0.3");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("did you mean 'particle_particle.friction'"), std::string::npos) << bad.err;
-  const auto range = run_auger("dem run " + cases + "tiny_periodic.toml --set periodic.fill_level=1.5");
+  const auto range = run_auger("dem run " + cases + "tiny_periodic.toml --set periodic.fill_level=1.6");
   EXPECT_EQ(range.exit_code, 2);
-  EXPECT_NE(range.err.find("[0.001, 1]"), std::string::npos) << range.err;
+  EXPECT_NE(range.err.find("[0.001, 1.5]"), std::string::npos) << range.err;
 }
 
 TEST(DemCli, SweepWritesTableJsonAndChart) {

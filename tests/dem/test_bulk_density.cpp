@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "auger/core/error.hpp"
 #include "auger/dem/bulk_density.hpp"
@@ -52,6 +53,24 @@ TEST(BulkDensity, SettledMonodispersePackingIsARandomPacking) {
   // Bulk density = mass inside / container volume, and mass inside <= all spheres poured.
   EXPECT_NEAR(r.bulk_density_kg_m3, r.mass_inside_kg / (M_PI * 0.016 * 0.016 * 0.024), 1e-12 * r.bulk_density_kg_m3);
   EXPECT_LT(r.inside, r.poured);
+}
+
+TEST(BulkDensity, FillTestReportsItsPhasesWithoutChangingTheResult) {
+  // A 12 mm cup (about 50 spheres): the progress lines name each phase in order, the settling line shows the
+  // simulated time and the stop level, and the test's outcome is bit-identical with and without a listener.
+  const BulkDensityCase c = small_cup(0.012, 0.012);
+  std::vector<std::string> lines;
+  const BulkDensityResult with = run_fill_and_scrape(c, 1000.0, 5, [&](const std::string& l) { lines.push_back(l); },
+                                                     0.0);
+  const BulkDensityResult without = run_fill_and_scrape(c, 1000.0, 5);
+  EXPECT_EQ(with.bulk_density_kg_m3, without.bulk_density_kg_m3);
+  EXPECT_EQ(with.steps, without.steps);
+  ASSERT_GE(lines.size(), 3u);
+  EXPECT_EQ(lines.front().rfind("poured " + std::to_string(with.poured) + " spheres; settling", 0), 0u) << lines.front();
+  EXPECT_NE(lines[1].find("settling: t = "), std::string::npos) << lines[1];
+  EXPECT_NE(lines[1].find("settled below"), std::string::npos) << lines[1];
+  EXPECT_EQ(lines.back().rfind("settled at t = ", 0), 0u) << lines.back();
+  EXPECT_NE(lines.back().find("scraping"), std::string::npos);
 }
 
 // A 16 mm cup (R/r = 8): in a 12 mm cup (about 50 spheres) f(rho_p) jumps by several percent between neighbouring

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "auger/core/error.hpp"
 #include "auger/dem/conveyor.hpp"
@@ -123,6 +124,19 @@ TEST(Conveyor, BadCasesAreRejectedWithTheKey) {
     EXPECT_NE(std::string(e.what()).find("tube.inner_diameter_m"), std::string::npos) << e.what();
   }
   c = tiny_periodic(1, Handedness::Right);
-  c.fill_level = 1.5;
+  c.fill_level = 1.6;
   EXPECT_THROW(run_conveyor(c), auger::InputError);
+  // Inside the range but beyond what settled random placement packs into the pitch (10 mm spheres, 5 mm
+  // clearance): refused with the fill that was reached, not run as a silently emptier slice.
+  c = tiny_periodic(1, Handedness::Right);
+  c.fill_level = 1.5;
+  try {
+    run_conveyor(c);
+    FAIL() << "expected InputError";
+  } catch (const auger::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("periodic.fill_level"), std::string::npos) << what;
+    EXPECT_NE(what.find("not reached"), std::string::npos) << what;
+    EXPECT_NE(what.find("give a fill of at most"), std::string::npos) << what;
+  }
 }

@@ -234,10 +234,10 @@ TEST(DemCase, BadConveyorGeometryIsRefusedNamingKeyAndLimit) {
   e = error_of(full, {{"hopper.width_m", "0.2"}});
   EXPECT_NE(e.find("hopper.width_m"), std::string::npos) << e;
   EXPECT_NE(e.find("0.13"), std::string::npos) << e;
-  // Fill level above 1 (schema range).
-  e = error_of(periodic, {{"periodic.fill_level", "1.2"}});
+  // Fill level above 1.5 (schema range).
+  e = error_of(periodic, {{"periodic.fill_level", "1.7"}});
   EXPECT_NE(e.find("periodic.fill_level"), std::string::npos) << e;
-  EXPECT_NE(e.find("1]"), std::string::npos) << e;
+  EXPECT_NE(e.find("1.5]"), std::string::npos) << e;
   // Mass-flow sensor plane (the tube end) inside the feed section or before the tube start.
   e = error_of(full, {{"geometry_override.feed_length_m", "0.3"}});  // tube end 0.2 m
   EXPECT_NE(e.find("feed"), std::string::npos) << e;

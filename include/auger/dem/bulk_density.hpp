@@ -52,8 +52,14 @@ struct BulkDensityResult {
 /// V = π c² (3a − c)/3 with c = clamp(h − z_c + a, 0, 2a), divided by 4πa³/3.
 double sphere_fraction_below(double centre_z_m, double radius_m, double plane_z_m);
 
+/// Progress of a long fill test: one line per phase (pour, settle, scrape) and, while settling, at most one line
+/// per `progress_interval_s` of wall time with the simulated time and the kinetic energy against the stop level.
+using FillTestProgress = std::function<void(const std::string&)>;
+
 /// One fill-and-scrape test at the given particle density (overrides the case's material density) and seed.
-BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_density_kg_m3, std::uint64_t seed);
+/// `progress` (optional) receives the phase lines described at FillTestProgress; it does not change the result.
+BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_density_kg_m3, std::uint64_t seed,
+                                      const FillTestProgress& progress = {}, double progress_interval_s = 10.0);
 
 struct DensitySearchOptions {
   double target_bulk_density_kg_m3 = 500.13;
