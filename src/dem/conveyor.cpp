@@ -203,7 +203,8 @@ void validate_conveyor_case(const ConveyorCase& c) {
             "use 1..20 pitches");
     require(c.prefill_fill_level == 0.0, "prefill.fill_level", c.prefill_fill_level,
             "the pre-fill is for the full conveyor; the periodic slice is filled by periodic.fill_level: set 0");
-    require(c.fill_level > 0.0 && c.fill_level <= 1.5, "periodic.fill_level", c.fill_level, "give 0 < fill <= 1.5");
+    require(c.fill_level > 0.0 && c.fill_level <= kMaxPeriodicFillLevel, "periodic.fill_level", c.fill_level,
+            "give 0 < fill <= " + format_value(kMaxPeriodicFillLevel));
     require(periodic_length(c) > 2.0 * (2.0 * c.particles.radius_max_m) * 2.0, "periodic.pitches",
             periodic_length(c), "the periodic length must exceed four particle diameters");
   } else {
@@ -496,7 +497,8 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     const double target_mass = c.fill_level * free_volume_per_pitch * c.periodic_pitches * c.bulk_density_kg_m3;
     const auto target_count = static_cast<std::size_t>(std::llround(target_mass / mean_particle_mass));
     const double r_shaft = 0.5 * c.screw.shaft_diameter_m;
-    for (int round = 0; round < 30 && sim.particles().size() < target_count; ++round) {
+    constexpr int kPlacementRounds = 30;
+    for (int round = 0; round < kPlacementRounds && sim.particles().size() < target_count; ++round) {
       InsertionRequest request;
       request.lo = {0.0, -r_tube, -r_tube};
       request.hi = {periodic_length(c), r_tube, r_tube};
@@ -531,13 +533,13 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     result.achieved_fill_level = result.ledger.inserted_mass_kg() /
                                  (c.bulk_density_kg_m3 * free_volume_per_pitch * c.periodic_pitches);
     // Placement by settled rounds reaches the loose packing and somewhat beyond; a fill it cannot reach is an
-    // error, not a silently emptier slice (one sphere of slack for the rounding of the count).
+    // error, not a silently emptier slice (slack: 1 % of the count, at least one sphere).
     if (sim.particles().size() + std::max<std::size_t>(1, target_count / 100) < target_count) {
       throw InputError("conveyor case: periodic.fill_level",
                        "fill " + format_value(c.fill_level) + " not reached: " +
                            std::to_string(sim.particles().size()) + " of " + std::to_string(target_count) +
                            " spheres placed (fill " + format_value(result.achieved_fill_level) +
-                           ") by 30 rounds of random placement with settling",
+                           ") by " + std::to_string(kPlacementRounds) + " rounds of random placement with settling",
                        "give a fill of at most " + format_value(result.achieved_fill_level) +
                            ", or smaller particles");
     }

@@ -125,7 +125,7 @@ io::TableSpec make_case_spec() {
   root.table(o);
   io::TableSpec p("periodic", "periodic slice (Owen & Cleary 2009)");
   p.integer("pitches", 1, 1, 20, "domain length in leads")
-      .real("fill_level", "", 0.4, 1e-3, 1.5,
+      .real("fill_level", "", 0.4, 1e-3, dem::kMaxPeriodicFillLevel,
             "bulk volume (mass / bulk density) / free volume between the flights; above 1 the pitch holds the powder "
             "denser than its loose bulk density (a hopper-fed conveyor compacts it, docs/conveyor.md)");
   root.table(p);

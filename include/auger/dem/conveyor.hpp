@@ -59,6 +59,10 @@ struct HopperSpec {
   std::size_t max_per_feed = 400; ///< particles added per top-up at most
 };
 
+/// Largest periodic fill_level accepted (the case schema and the driver's check share it): above 1 a pitch holds
+/// the powder denser than its loose bulk density, as a hopper-fed conveyor's does.
+inline constexpr double kMaxPeriodicFillLevel = 1.5;
+
 struct ConveyorCase {
   std::string name = "conveyor";
   ConveyorMode mode = ConveyorMode::periodic;
