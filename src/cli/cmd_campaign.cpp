@@ -9,6 +9,7 @@
 
 #include "auger/io/json.hpp"
 #include "auger/pipeline/campaign.hpp"
+#include "auger/pipeline/campaign_compare.hpp"
 #include "auger/pipeline/mpi_executor.hpp"
 #include "auger/pipeline/stats_report.hpp"
 #include "command.hpp"
@@ -37,6 +38,13 @@ class ExitingEvaluator : public pipeline::Evaluator {
   pipeline::Evaluator& inner_;
   long after_;
   std::atomic<long> calls_{0};
+};
+
+struct CompareCliOptions {
+  std::string truth, model;
+  std::string out = "campaign-compare";
+  bool no_charts = false;
+  OutputOptions output;
 };
 
 struct CampaignCliOptions {
@@ -128,6 +136,44 @@ const CommandRegistrar reg(12, [](CLI::App& app) {
       << " kg/s, error " << pipeline::fmt(r.verification_error_percent, 3) << " %\nRuns: " << r.runner.runs << " (" << r.runner.evaluations
       << " evaluations, " << r.runner.cache_hits << " cached, " << r.failed.size() << " failed points)\n";
     emit(o->output, t.str(), j);
+  });
+
+  auto c = std::make_shared<CompareCliOptions>();
+  CLI::App* cmp = grp->add_subcommand(
+      "compare", "Compare two campaigns of the same card run on two backends (truth, normally the DEM, against a model, normally the "
+                 "reduced model): the same significant factors? the model optimum inside the truth surface's prediction interval? "
+                 "the model's error at every truth point");
+  cmp->add_option("truth", c->truth, "report directory of the truth campaign (holds campaign.json)")->required()->check(CLI::ExistingDirectory);
+  cmp->add_option("model", c->model, "report directory of the model campaign (its card rebuilds the model evaluator)")
+      ->required()->check(CLI::ExistingDirectory);
+  cmp->add_option("--out", c->out, "report directory (created if missing; files in it are replaced)")->capture_default_str();
+  cmp->add_flag("--no-charts", c->no_charts, "write tables only, no PNG charts");
+  cmp->add_option("--format", c->output.format, "what is printed on standard output at the end")
+      ->check(CLI::IsMember({"text", "json"}))->capture_default_str();
+  cmp->footer("Example: `auger study --backend dem --out study-dem` and `auger study --out study-reduced`, then "
+              "`auger campaign compare study-dem/campaign study-reduced/campaign --out compare`. Writes compare.md, compare.json, "
+              "compare_points.csv, compare_parity.png and compare_errors.png.");
+  cmp->callback([c] {
+    pipeline::CampaignCompareOptions opt;
+    opt.out_dir = c->out;
+    opt.charts = !c->no_charts;
+    opt.progress = [](const std::string& s) { progress(s); };
+    const auto r = pipeline::compare_campaigns(c->truth, c->model, opt);
+    io::Json j;
+    j["report"] = (std::filesystem::path(c->out) / "compare.md").string();
+    j["same_selected"] = r.same_selected;
+    j["target_inside_pi"] = r.cross_check_available ? io::Json(r.target_inside_pi) : io::Json(nullptr);
+    const auto& all = r.errors.back();
+    j["rms_error_percent"] = io::json_number(all.rms_percent);
+    j["max_abs_error_percent"] = io::json_number(all.max_abs_percent);
+    j["points"] = all.points;
+    j["findings"] = r.findings;
+    j["files"] = r.files;
+    std::ostringstream t;
+    t << "Report: " << j["report"].get<std::string>() << " (" << r.files.size() << " files)\n";
+    for (const auto& f : r.findings) t << "- " << f << "\n";
+    for (const auto& n : r.notes) t << "NOTE: " << n << "\n";
+    emit(c->output, t.str(), j);
   });
 });
 

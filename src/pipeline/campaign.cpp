@@ -59,6 +59,17 @@ class Stages {
       }
     const auto records = runner_.run(inputs, stage);
     std::vector<PointResult> res(points.size());
+    auto record_point = [&](std::size_t i) {  // campaign.json "points": what `auger campaign compare` re-evaluates
+      const auto& pr = res[i];
+      Json params;
+      for (const auto& [n, v] : points[i]) params[n] = json_number(v);
+      Json runs = Json::array(), seeds = Json::array();
+      for (double v : pr.values) runs.push_back(json_number(v));
+      for (int r = 0; r < replicates; ++r) seeds.push_back(inputs[i * static_cast<std::size_t>(replicates) + static_cast<std::size_t>(r)].seed);
+      points_.push_back({{"stage", stage}, {"point", first_index + i + 1}, {"speed_rpm", json_number(speeds[i])}, {"parameters", params}, {"seeds", seeds},
+                         {"runs_kg_s", runs}, {"mass_flow_kg_s", pr.ok ? json_number(pr.mean) : Json(nullptr)},
+                         {"std_error_kg_s", pr.ok ? json_number(pr.std_error) : Json(nullptr)}, {"ok", pr.ok}, {"reason", pr.reason}});
+    };
     for (std::size_t i = 0; i < points.size(); ++i) {
       auto& pr = res[i];
       double se_backend = std::nan("");
@@ -74,6 +85,7 @@ class Stages {
       pr.ok = !pr.values.empty();
       if (!pr.ok) {
         out_.failed.push_back({stage, static_cast<int>(first_index + i + 1), pr.reason});
+        record_point(i);
         continue;
       }
       const double n = static_cast<double>(pr.values.size());
@@ -89,13 +101,18 @@ class Stages {
         out_.notes.push_back(stage + " point " + std::to_string(first_index + i + 1) + ": " +
                              std::to_string(replicates - static_cast<int>(pr.values.size())) + " of " + std::to_string(replicates) +
                              " replicates failed (" + pr.reason + "); the mean uses the others");
+      record_point(i);
     }
     return res;
   }
 
+  /// Every evaluated point of every stage, in evaluation order.
+  const Json& points() const { return points_; }
+
   const CampaignCard& card_;
   Runner& runner_;
   CampaignOutcome& out_;
+  Json points_ = Json::array();
 };
 
 std::string join(const std::vector<std::string>& v, const std::string& sep = ", ") {
@@ -664,6 +681,12 @@ CampaignOutcome run_campaign(const CampaignCard& card, Evaluator& evaluator, con
     }
     if (!rep.charts()) md << "Charts were not drawn (disabled, or gnuplot not found).\n";
   }
+  {
+    Json cal;
+    for (const auto& [n, v] : out.calibrated) cal[n] = json_number(v);
+    cj["calibrated"] = cal;
+  }
+  cj["points"] = st.points();
   out.files.push_back("campaign.json");
   out.files.push_back("summary.md");
   io::write_json(options.out_dir / "campaign.json", cj);

@@ -89,3 +89,31 @@ TEST(CampaignCli, UnknownKeyIsAnInputError) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("bakend"), std::string::npos) << r.err;
 }
+
+TEST(CampaignCli, CompareHelpAndTwoDemoCampaigns) {
+  const auto h = run_auger("campaign compare --help");
+  EXPECT_EQ(h.exit_code, 0);
+  for (const char* opt : {"truth", "model", "--out", "--no-charts", "--format"}) EXPECT_NE(h.out.find(opt), std::string::npos) << opt;
+  // the demonstration card against itself without noise: the same factors, the model error at the noise level
+  const auto dir = auger::test::scratch_dir("campaign_compare");
+  std::string text = auger::test::slurp(demo);
+  const auto pos = text.find("noise_sd = ");
+  ASSERT_NE(pos, std::string::npos);
+  text = text.substr(0, pos) + "noise_sd = 0.0\n";
+  const auto model = auger::test::write_text(dir / "model.toml", text);
+  ASSERT_EQ(run_auger("campaign run " + demo + " --out " + (dir / "truth").string() + " --no-charts").exit_code, 0);
+  ASSERT_EQ(run_auger("campaign run " + model.string() + " --out " + (dir / "model").string() + " --no-charts").exit_code, 0);
+  const auto r = run_auger("campaign compare " + (dir / "truth").string() + " " + (dir / "model").string() + " --out " +
+                           (dir / "cmp").string() + " --no-charts --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j.at("same_selected").get<bool>());
+  EXPECT_LT(j.at("rms_error_percent").get<double>(), 1.0);  // noise sd 0.002 kg/s on flows of 0.5-1.4 kg/s
+  EXPECT_TRUE(fs::exists(dir / "cmp" / "compare.md"));
+  // a directory without campaign.json: exit code 2, the file and the fix named
+  const auto bad = run_auger("campaign compare " + dir.string() + " " + (dir / "model").string() + " --out " + (dir / "cmp2").string());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("campaign.json"), std::string::npos) << bad.err;
+  EXPECT_FALSE(fs::exists(dir / "cmp2"));  // nothing written on failure
+  fs::remove_all(dir);
+}

@@ -1,0 +1,236 @@
+// `compare_campaigns` on analytic stand-ins for the two backends. The truth is the demonstration polynomial
+// (models/campaigns/analytic_demo.toml: the study's Table 4 effects, noise sd 0.002 kg/s); the model is the same
+// polynomial without noise and, in the planted case, without the JKR surface-energy effect. The comparison must
+// find the missing effect (selection, optimum, point errors that follow x_G exactly) and must find agreement when
+// nothing is planted.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "auger/core/error.hpp"
+#include "auger/io/csv.hpp"
+#include "auger/pipeline/campaign.hpp"
+#include "auger/pipeline/campaign_compare.hpp"
+
+namespace fs = std::filesystem;
+using namespace auger::pipeline;
+
+namespace {
+
+constexpr double truth_noise_sd = 0.002;   // kg/s, analytic_demo.toml [analytic] noise_sd
+constexpr double jkr_linear = -0.111;      // kg/s per coded unit, analytic_demo.toml [analytic] linear[6]
+
+fs::path scratch(const std::string& name) {
+  const auto d = fs::temp_directory_path() / ("auger_compare_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string demo_text() {
+  std::ifstream in(builtin_campaign_card());
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The demonstration card with its [analytic] linear and noise lines replaced.
+fs::path write_model_card(const fs::path& dir, const std::string& linear, double noise_sd) {
+  std::string t = demo_text();
+  t = std::regex_replace(t, std::regex("\nlinear = [^\n]*"), "\nlinear = " + linear);
+  t = std::regex_replace(t, std::regex("\nnoise_sd = [^\n]*"), "\nnoise_sd = " + std::to_string(noise_sd));
+  const fs::path p = dir / "model.toml";
+  std::ofstream(p) << t;
+  return p;
+}
+
+void run(const fs::path& card, const fs::path& out) {
+  CampaignOptions o;
+  o.out_dir = out;
+  o.charts = false;
+  run_campaign(load_campaign_card(card), o);
+}
+
+/// The model polynomial recomputed here from its definition (independent of make_evaluator): coded on the
+/// screening ranges, times speed / 100 r/min.
+double model_polynomial(const std::map<std::string, double>& p, double speed_rpm, const std::vector<double>& linear) {
+  const CampaignCard c = load_campaign_card(builtin_campaign_card());
+  double y = c.analytic_intercept;
+  for (std::size_t j = 0; j < c.factors.size(); ++j) {
+    const auto& f = c.factors[j];
+    const double x = (p.at(f.name) - 0.5 * (f.low + f.high)) / (0.5 * (f.high - f.low));
+    y += linear[j] * x + c.analytic_quadratic[j] * x * x;
+  }
+  return y * speed_rpm / 100.0;
+}
+
+struct Pair {
+  fs::path dir, truth, model, model_card;
+};
+
+Pair make_pair(const std::string& name, const std::string& model_linear) {
+  Pair p;
+  p.dir = scratch(name);
+  p.truth = p.dir / "truth";
+  p.model = p.dir / "model";
+  p.model_card = write_model_card(p.dir, model_linear, 0.0);
+  run(builtin_campaign_card(), p.truth);
+  run(p.model_card, p.model);
+  return p;
+}
+
+CampaignComparison compare(const Pair& p, const std::string& out = "cmp") {
+  CampaignCompareOptions o;
+  o.out_dir = p.dir / out;
+  o.charts = false;
+  return compare_campaigns(p.truth, p.model, o);
+}
+
+const std::vector<double> model_linear_without_g{0.064, -0.100, 0.013, 0.032, -0.146, 0.043, 0.0};
+
+}  // namespace
+
+TEST(CampaignCompare, PlantedMissingEffectIsFoundInSelectionOptimumAndPointErrors) {
+  const Pair p = make_pair("planted", "[0.064, -0.100, 0.013, 0.032, -0.146, 0.043, 0.0]");
+  const auto c = compare(p);
+  // (a) the truth selects the surface energy, the model cannot
+  EXPECT_FALSE(c.same_selected);
+  ASSERT_EQ(c.only_in_truth.size(), 1u);
+  EXPECT_EQ(c.only_in_truth[0], "jkr_surface_energy");
+  // (b) the model leaves G at its hold (the centre, 0.3 J/m^2); the truth surface at that point misses the target
+  ASSERT_TRUE(c.cross_check_available) << c.cross_check_reason;
+  EXPECT_FALSE(c.target_inside_pi) << c.truth_surface_at_model_optimum_kg_s << " [" << c.pi_low_kg_s << ", " << c.pi_high_kg_s << "]";
+  for (const auto& f : c.optimum)
+    if (f.name == "jkr_surface_energy") {
+      EXPECT_NEAR(f.model_value, 0.3, 1e-12);
+      EXPECT_TRUE(f.selected_in_truth);
+      EXPECT_FALSE(f.selected_in_model);
+    }
+  // (c) every truth point: the model value is the polynomial recomputed here, and model − truth is the planted
+  // missing term −(−0.111) x_G (n/100) up to the truth's noise (|z| < 5 for 37 draws)
+  ASSERT_FALSE(c.points.empty());
+  const auto truth_json = fs::path(p.truth / "campaign.json");
+  int checked = 0;
+  for (const auto& pt : c.points) {
+    ASSERT_TRUE(pt.ok) << pt.stage << " " << pt.point << ": " << pt.reason;
+    EXPECT_NEAR(100 * (pt.model_kg_s - pt.truth_kg_s) / pt.truth_kg_s, pt.error_percent, 1e-9);
+    ++checked;
+  }
+  // parameters of each point from the written table of the truth campaign
+  const auto pts = auger::io::read_csv(p.dir / "cmp" / "compare_points.csv");
+  EXPECT_EQ(pts.n_rows(), c.points.size());
+  // re-read the truth points' parameters through the campaign record
+  std::ifstream in(truth_json);
+  const auto j = nlohmann::json::parse(in);
+  ASSERT_EQ(j.at("points").size(), c.points.size());
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    std::map<std::string, double> par;
+    for (const auto& [k, v] : j.at("points")[i].at("parameters").items()) par[k] = v.get<double>();
+    const double speed = j.at("points")[i].at("speed_rpm").get<double>();
+    EXPECT_NEAR(c.points[i].model_kg_s, model_polynomial(par, speed, model_linear_without_g), 1e-12);
+    const double x_g = (par.at("jkr_surface_energy") - 0.3) / 0.2;
+    const double planted = -jkr_linear * x_g * speed / 100.0;
+    EXPECT_NEAR(c.points[i].model_kg_s - c.points[i].truth_kg_s, planted, 5 * truth_noise_sd) << "point " << i;
+  }
+  EXPECT_EQ(checked, static_cast<int>(c.points.size()));
+  // the overall error is far above the noise: rms > 10 x (noise / mean flow)
+  EXPECT_GT(c.errors.back().rms_percent, 10 * 100 * truth_noise_sd / 1.0);
+  EXPECT_TRUE(c.model_version_matches);
+  EXPECT_GT(c.model_reproduction_points, 30);
+  EXPECT_EQ(c.model_reproduction_max_rel, 0.0);  // deterministic model, same inputs
+  for (const char* f : {"compare.json", "compare.md", "compare_points.csv"}) EXPECT_TRUE(fs::exists(p.dir / "cmp" / f)) << f;
+  fs::remove_all(p.dir);
+}
+
+TEST(CampaignCompare, NothingPlantedMeansAgreementWithinTheTruthNoise) {
+  const Pair p = make_pair("agree", "[0.064, -0.100, 0.013, 0.032, -0.146, 0.043, -0.111]");
+  const auto c = compare(p);
+  EXPECT_TRUE(c.same_selected);
+  EXPECT_TRUE(c.only_in_truth.empty());
+  EXPECT_TRUE(c.only_in_model.empty());
+  ASSERT_TRUE(c.cross_check_available) << c.cross_check_reason;
+  // The model's optimum is a point where the true polynomial is 0.805 exactly (deterministic model, same
+  // polynomial), so the truth surface there errs only by its estimation error, sd = sigma sqrt(h) <= sigma inside
+  // the design: 4 sigma bounds it. (Whether 0.805 falls inside the PI is a 95 % event that rests on the surface's
+  // residual mean square; for this seed it is underestimated and the comparison says so in a note.)
+  EXPECT_LT(std::abs(c.truth_surface_at_model_optimum_kg_s - 0.805), 4 * truth_noise_sd);
+  EXPECT_LE(c.max_abs_coded, 1.0 + 1e-9);
+  // the differences are the truth's noise: in truth standard errors, |z| > 2 for ~4.6 % of points; more than 6 of
+  // ~37 has probability < 0.2 %
+  const auto& all = c.errors.back();
+  EXPECT_GT(all.points, 30);
+  EXPECT_LE(all.beyond_two_std_errors, 6);
+  EXPECT_LT(all.rms_percent, 3 * 100 * truth_noise_sd / 0.8);  // noise 0.002 on flows of 0.5-1.4 kg/s
+  for (const auto& pt : c.points) EXPECT_LT(std::abs(pt.error_in_std_errors), 5) << pt.stage << " " << pt.point;
+  fs::remove_all(p.dir);
+}
+
+TEST(CampaignCompare, BadInputIsRefusedWithTheFileAndTheFix) {
+  const Pair p = make_pair("bad", "[0.064, -0.100, 0.013, 0.032, -0.146, 0.043, -0.111]");
+  CampaignCompareOptions o;
+  o.out_dir = p.dir / "cmp";
+  o.charts = false;
+  // not a campaign directory
+  try {
+    compare_campaigns(p.dir, p.model, o);
+    FAIL() << "expected InputError";
+  } catch (const auger::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("campaign.json"), std::string::npos) << e.what();
+  }
+  // a campaign.json of an older auger (no points)
+  {
+    fs::copy(p.model, p.dir / "old", fs::copy_options::recursive);
+    std::ifstream in(p.dir / "old" / "campaign.json");
+    auto j = nlohmann::json::parse(in);
+    in.close();
+    j.erase("points");
+    std::ofstream(p.dir / "old" / "campaign.json") << j.dump();
+    try {
+      compare_campaigns(p.truth, p.dir / "old", o);
+      FAIL() << "expected InputError";
+    } catch (const auger::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("run the campaign again"), std::string::npos) << e.what();
+    }
+  }
+  // a different factor set
+  {
+    fs::copy(p.model, p.dir / "other", fs::copy_options::recursive);
+    std::ifstream in(p.dir / "other" / "campaign.json");
+    auto j = nlohmann::json::parse(in);
+    in.close();
+    j["screening"]["effects"][0]["factor"] = "pp_cohesion";
+    std::ofstream(p.dir / "other" / "campaign.json") << j.dump();
+    try {
+      compare_campaigns(p.truth, p.dir / "other", o);
+      FAIL() << "expected InputError";
+    } catch (const auger::InputError& e) {
+      EXPECT_NE(std::string(e.what()).find("different factors"), std::string::npos) << e.what();
+    }
+  }
+  // the model card changed after the campaign: compared, with a note that the model is not the one that ran
+  {
+    std::ofstream(p.model_card, std::ios::app) << "\n# edited\n";
+    const auto c = compare(p, "cmp_edited");
+    EXPECT_TRUE(c.model_version_matches);  // a comment does not change the analytic polynomial's identity
+    write_model_card(p.dir, "[0.064, -0.100, 0.013, 0.032, -0.146, 0.043, -0.2]", 0.0);
+    const auto d = compare(p, "cmp_changed");
+    EXPECT_FALSE(d.model_version_matches);
+    ASSERT_FALSE(d.notes.empty());
+    EXPECT_GT(d.model_reproduction_max_rel, 1e-3);
+  }
+  // the model card is gone
+  fs::remove(p.model_card);
+  try {
+    compare_campaigns(p.truth, p.model, o);
+    FAIL() << "expected InputError";
+  } catch (const auger::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
+  }
+  fs::remove_all(p.dir);
+}
