@@ -37,7 +37,7 @@ struct CampaignRecord {
   std::string backend, version, card;
   std::vector<std::string> selected;
   std::map<std::string, double> calibrated;
-  double target_kg_s = 0, target_rpm = 0;
+  double target_kg_s, target_rpm;
 };
 
 CampaignRecord read_campaign(const fs::path& dir, const std::string& role) {
@@ -45,30 +45,32 @@ CampaignRecord read_campaign(const fs::path& dir, const std::string& role) {
   if (!fs::exists(file))
     throw InputError(where_compare, "the " + role + " directory '" + dir.string() + "' has no campaign.json",
                      "pass a campaign report directory (the --out of `auger campaign run`, or the campaign/ folder of an `auger study` report)");
-  CampaignRecord r;
-  r.dir = dir;
+  Json j;
   try {
-    r.j = Json::parse(io::read_file(file));
+    j = Json::parse(io::read_file(file));
   } catch (const Json::exception& e) {
     throw InputError(file.string(), std::string("not valid JSON: ") + e.what(), "run the campaign again to rewrite it");
   }
   const char* needed[] = {"case", "target", "screening", "calibrated", "points"};
   for (const char* k : needed)
-    if (!r.j.contains(k))
+    if (!j.contains(k))
       throw InputError(file.string(), std::string("has no '") + k + "' entry (written by an older auger, or a campaign that stopped early)",
                        "run the campaign again with this auger: finished runs come from its cache, only the analysis is redone");
   try {
-    r.backend = r.j.at("case").at("backend").get<std::string>();
-    r.version = r.j.at("case").at("evaluator_version").get<std::string>();
-    r.card = r.j.value("card", std::string());
-    r.selected = r.j.at("screening").at("selected").get<std::vector<std::string>>();
-    for (const auto& [k, v] : r.j.at("calibrated").items()) r.calibrated[k] = v.get<double>();
-    r.target_kg_s = r.j.at("target").at("mass_flow_kg_s").get<double>();
-    r.target_rpm = r.j.at("target").at("speed_rpm").get<double>();
+    std::map<std::string, double> calibrated;
+    for (const auto& [k, v] : j.at("calibrated").items()) calibrated[k] = v.get<double>();
+    return CampaignRecord{dir,
+                          j,
+                          j.at("case").at("backend").get<std::string>(),
+                          j.at("case").at("evaluator_version").get<std::string>(),
+                          j.value("card", std::string()),
+                          j.at("screening").at("selected").get<std::vector<std::string>>(),
+                          std::move(calibrated),
+                          j.at("target").at("mass_flow_kg_s").get<double>(),
+                          j.at("target").at("speed_rpm").get<double>()};
   } catch (const Json::exception& e) {
     throw InputError(file.string(), std::string("unexpected layout: ") + e.what(), "run the campaign again to rewrite it");
   }
-  return r;
 }
 
 std::vector<std::string> factor_names_of(const CampaignRecord& r) {
