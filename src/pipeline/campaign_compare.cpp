@@ -38,6 +38,7 @@ struct CampaignRecord {
   std::vector<std::string> selected;
   std::map<std::string, double> calibrated;
   double target_kg_s, target_rpm;
+  std::string stopped;  ///< "stopped at the <stage> stage: <reason>" (empty: the campaign finished)
 };
 
 CampaignRecord read_campaign(const fs::path& dir, const std::string& role) {
@@ -51,31 +52,39 @@ CampaignRecord read_campaign(const fs::path& dir, const std::string& role) {
   } catch (const Json::exception& e) {
     throw InputError(file.string(), std::string("not valid JSON: ") + e.what(), "run the campaign again to rewrite it");
   }
-  const char* needed[] = {"case", "target", "screening", "calibrated", "points"};
+  const char* needed[] = {"case", "target", "points"};
   for (const char* k : needed)
     if (!j.contains(k))
       throw InputError(file.string(), std::string("has no '") + k + "' entry (written by an older auger, or a campaign that stopped early)",
                        "run the campaign again with this auger: finished runs come from its cache, only the analysis is redone");
   try {
-    std::map<std::string, double> calibrated;
-    for (const auto& [k, v] : j.at("calibrated").items()) calibrated[k] = v.get<double>();
+    std::map<std::string, double> calibrated;  // absent when the campaign stopped before its optimum
+    if (j.contains("calibrated"))
+      for (const auto& [k, v] : j.at("calibrated").items()) calibrated[k] = v.get<double>();
+    std::string stopped;
+    if (j.contains("stopped"))
+      stopped = "stopped at the " + j.at("stopped").at("stage").get<std::string>() + " stage: " + j.at("stopped").at("reason").get<std::string>();
     return CampaignRecord{dir,
                           j,
                           j.at("case").at("backend").get<std::string>(),
                           j.at("case").at("evaluator_version").get<std::string>(),
                           j.value("card", std::string()),
-                          j.at("screening").at("selected").get<std::vector<std::string>>(),
+                          j.contains("screening") ? j.at("screening").at("selected").get<std::vector<std::string>>()
+                                                  : std::vector<std::string>{},
                           std::move(calibrated),
                           j.at("target").at("mass_flow_kg_s").get<double>(),
-                          j.at("target").at("speed_rpm").get<double>()};
+                          j.at("target").at("speed_rpm").get<double>(),
+                          std::move(stopped)};
   } catch (const Json::exception& e) {
     throw InputError(file.string(), std::string("unexpected layout: ") + e.what(), "run the campaign again to rewrite it");
   }
 }
 
+/// The screened factors (empty when the campaign stopped before its screening analysis).
 std::vector<std::string> factor_names_of(const CampaignRecord& r) {
   std::vector<std::string> n;
-  for (const auto& t : r.j.at("screening").at("effects")) n.push_back(t.at("factor").get<std::string>());
+  if (r.j.contains("screening"))
+    for (const auto& t : r.j.at("screening").at("effects")) n.push_back(t.at("factor").get<std::string>());
   return n;
 }
 
@@ -181,10 +190,14 @@ CampaignComparison compare_campaigns(const fs::path& truth_dir, const fs::path& 
                                         fmt(model.target_rpm, 6) + " r/min (model)",
                      "compare two campaigns of the same card, run with different backends");
   const auto tf = factor_names_of(truth), mf = factor_names_of(model);
-  if (tf != mf)
+  if (!tf.empty() && !mf.empty() && tf != mf)
     throw InputError(where_compare, "the campaigns screen different factors: " + join(tf) + " (truth) against " + join(mf) + " (model)",
                      "compare two campaigns of the same card, run with different backends");
   if (truth.backend == model.backend) out.notes.push_back("both campaigns ran on the '" + truth.backend + "' backend");
+  out.truth_stopped = truth.stopped;
+  out.model_stopped = model.stopped;
+  if (!truth.stopped.empty()) out.findings.push_back("The truth campaign " + truth.stopped);
+  if (!model.stopped.empty()) out.findings.push_back("The model campaign " + model.stopped);
 
   // ---- (a) significant factors --------------------------------------------------------------------------------
   out.truth_selected = truth.selected;
@@ -197,13 +210,22 @@ CampaignComparison compare_campaigns(const fs::path& truth_dir, const fs::path& 
     for (const auto& s : model.selected)
       if (!a.count(s)) out.only_in_model.push_back(s);
   }
-  out.findings.push_back(out.same_selected ? "Significant factors: the same (" + join(truth.selected) + ")."
+  if (tf.empty() || mf.empty())
+    out.findings.push_back("Significant factors: not compared (a campaign stopped before its screening analysis).");
+  else
+    out.findings.push_back(out.same_selected ? "Significant factors: the same (" + join(truth.selected) + ")."
                                            : "Significant factors differ: truth " + join(truth.selected) + ", model " + join(model.selected) +
                                                  " (only in truth: " + join(out.only_in_truth) + "; only in model: " + join(out.only_in_model) + ").");
 
   // ---- (b) optimum ----------------------------------------------------------------------------------------------
   std::string reason;
-  const auto surface = refit_truth_surface(truth, reason);
+  std::optional<TruthSurface> surface;
+  if (!truth.stopped.empty() && !truth.j.contains("response_surface")) reason = "the truth campaign " + truth.stopped;
+  else surface = refit_truth_surface(truth, reason);
+  if (surface && model.calibrated.empty()) {
+    reason = "the model campaign has no optimum (" + (model.stopped.empty() ? std::string("no calibrated set recorded") : model.stopped) + ")";
+    surface.reset();
+  }
   std::map<std::string, double> half_range;
   if (surface) {
     for (std::size_t k = 0; k < surface->fit.factor_names.size(); ++k) half_range[surface->fit.factor_names[k]] = surface->fit.coding[k].half_range();
@@ -211,7 +233,7 @@ CampaignComparison compare_campaigns(const fs::path& truth_dir, const fs::path& 
       out.notes.push_back("the truth surface refitted from its design points differs from the recorded fit by up to " +
                           fmt(100 * surface->max_coefficient_rel_diff, 3) + " % in a coefficient");
   }
-  for (const auto& name : tf) {
+  for (const auto& name : tf.empty() ? mf : tf) {
     FactorOptimum f;
     f.name = name;
     f.truth_value = truth.calibrated.count(name) ? truth.calibrated.at(name) : std::nan("");
@@ -375,8 +397,10 @@ CampaignComparison compare_campaigns(const fs::path& truth_dir, const fs::path& 
   io::ensure_writable_directory(options.out_dir);
   const bool charts = options.charts && io::chart_renderer_available();
   Json j;
-  j["truth"] = {{"dir", truth_dir.string()}, {"backend", truth.backend}, {"evaluator_version", truth.version}};
+  j["truth"] = {{"dir", truth_dir.string()}, {"backend", truth.backend}, {"evaluator_version", truth.version},
+                {"stopped", truth.stopped.empty() ? Json(nullptr) : Json(truth.stopped)}};
   j["model"] = {{"dir", model_dir.string()}, {"backend", model.backend}, {"evaluator_version", model.version},
+                {"stopped", model.stopped.empty() ? Json(nullptr) : Json(model.stopped)},
                 {"rebuilt_version_matches", out.model_version_matches},
                 {"reproduction", {{"points", out.model_reproduction_points}, {"max_relative_difference", json_number(out.model_reproduction_max_rel)}}}};
   j["target_kg_s"] = truth.target_kg_s;
@@ -422,8 +446,9 @@ CampaignComparison compare_campaigns(const fs::path& truth_dir, const fs::path& 
   for (const auto& f : out.findings) md << "- " << f << "\n";
   md << "\n## Calibrated parameters\n\n| factor | truth | model | model − truth | in truth half-ranges | selected (truth/model) |\n"
      << "|---|---:|---:|---:|---:|---|\n";
+  auto cell = [](double v, int digits) { return std::isfinite(v) ? fmt(v, digits) : std::string("–"); };
   for (const auto& f : out.optimum)
-    md << "| " << f.name << " | " << fmt(f.truth_value, 5) << " | " << fmt(f.model_value, 5) << " | " << fmt(f.difference, 3) << " | "
+    md << "| " << f.name << " | " << cell(f.truth_value, 5) << " | " << cell(f.model_value, 5) << " | " << cell(f.difference, 3) << " | "
        << (std::isfinite(f.difference_in_truth_half_ranges) ? fmt(f.difference_in_truth_half_ranges, 3) : "") << " | "
        << (f.selected_in_truth ? "yes" : "no") << "/" << (f.selected_in_model ? "yes" : "no") << " |\n";
   md << "\n## Model error at the truth points\n\n| stage | points | rms % | bias % | max abs % | beyond 2 SE |\n|---|---:|---:|---:|---:|---:|\n";

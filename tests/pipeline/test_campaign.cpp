@@ -301,6 +301,11 @@ TEST(Campaign, TooFewScreeningRunsStopsWithAClearMessage) {
     const std::string m = e.what();
     EXPECT_NE(m.find("0 of 13 runs succeeded"), std::string::npos) << m;
   }
+  // the stopped campaign still leaves its record: campaign.json with a "stopped" entry and every (failed) point
+  const std::string j = slurp(dir / "report" / "campaign.json");
+  EXPECT_NE(j.find("\"stopped\""), std::string::npos);
+  EXPECT_NE(j.find("\"stage\": \"screening\""), std::string::npos) << j.substr(0, 400);
+  EXPECT_NE(slurp(dir / "report" / "summary.md").find("Campaign stopped at the screening stage"), std::string::npos);
 }
 
 TEST(CampaignCard, SchemaRejectsBadCards) {

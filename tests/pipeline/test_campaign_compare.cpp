@@ -234,3 +234,40 @@ TEST(CampaignCompare, BadInputIsRefusedWithTheFileAndTheFix) {
   }
   fs::remove_all(p.dir);
 }
+
+TEST(CampaignCompare, TruthCampaignStoppedAtScreeningIsStillComparedPointByPoint) {
+  // truth: only the flour-steel friction matters (one significant factor: the campaign stops after screening, as
+  // the wheat-flour DEM campaign did); model: the demonstration polynomial without noise
+  Pair p;
+  p.dir = scratch("stopped");
+  p.truth = p.dir / "truth";
+  p.model = p.dir / "model";
+  const fs::path truth_card = p.dir / "truth.toml";
+  {
+    std::string t = std::regex_replace(demo_text(), std::regex("\nlinear = [^\n]*"), "\nlinear = [0.0, 0.0, 0.0, 0.0, -0.146, 0.0, 0.0]");
+    t = std::regex_replace(t, std::regex("\nquadratic = [^\n]*"), "\nquadratic = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]");
+    std::ofstream(truth_card) << t;
+  }
+  p.model_card = write_model_card(p.dir, "[0.064, -0.100, 0.013, 0.032, -0.146, 0.043, -0.111]", 0.0);
+  EXPECT_THROW(run(truth_card, p.truth), auger::ModelError);
+  run(p.model_card, p.model);
+  const auto c = compare(p);
+  EXPECT_NE(c.truth_stopped.find("stopped at the screening stage"), std::string::npos) << c.truth_stopped;
+  EXPECT_TRUE(c.model_stopped.empty());
+  EXPECT_FALSE(c.same_selected);
+  EXPECT_FALSE(c.cross_check_available);
+  // the 13 screening points: model − truth is the model's extra terms (all but E) up to the truth noise
+  ASSERT_EQ(c.points.size(), 13u);
+  std::ifstream in(p.truth / "campaign.json");
+  const auto j = nlohmann::json::parse(in);
+  for (std::size_t i = 0; i < c.points.size(); ++i) {
+    std::map<std::string, double> par;
+    for (const auto& [k, v] : j.at("points")[i].at("parameters").items()) par[k] = v.get<double>();
+    const double truth_exact = model_polynomial(par, 100, {0.0, 0.0, 0.0, 0.0, -0.146, 0.0, 0.0}) -
+                               // model_polynomial adds the demo card's quadratic terms; the truth card has none
+                               (model_polynomial(par, 100, std::vector<double>(7, 0.0)) - 1.0);
+    EXPECT_NEAR(c.points[i].truth_kg_s, truth_exact, 5 * truth_noise_sd) << "point " << i;
+    EXPECT_NEAR(c.points[i].model_kg_s, model_polynomial(par, 100, {0.064, -0.100, 0.013, 0.032, -0.146, 0.043, -0.111}), 1e-12);
+  }
+  fs::remove_all(p.dir);
+}

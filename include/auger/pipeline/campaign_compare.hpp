@@ -68,6 +68,7 @@ struct FactorOptimum {
 
 struct CampaignComparison {
   std::string truth_backend, model_backend;
+  std::string truth_stopped, model_stopped;  ///< "stopped at the <stage> stage: <reason>"; empty: finished
   std::vector<std::string> truth_selected, model_selected;
   bool same_selected = false;                ///< the same set (order aside)
   std::vector<std::string> only_in_truth, only_in_model;
