@@ -217,6 +217,26 @@ CampaignComparison compare_campaigns(const fs::path& truth_dir, const fs::path& 
                                            : "Significant factors differ: truth " + join(truth.selected) + ", model " + join(model.selected) +
                                                  " (only in truth: " + join(out.only_in_truth) + "; only in model: " + join(out.only_in_model) + ").");
 
+  if (!tf.empty() && !mf.empty()) {
+    auto effect_of = [](const CampaignRecord& r, const std::string& name, double& effect, double& p) {
+      effect = p = std::nan("");
+      for (const auto& e : r.j.at("screening").at("effects"))
+        if (e.at("factor") == name) {
+          effect = number_or_nan(e.at("effect"));
+          p = e.contains("p") ? number_or_nan(e.at("p")) : std::nan("");
+        }
+    };
+    for (const auto& name : tf) {
+      EffectComparison e;
+      e.factor = name;
+      effect_of(truth, name, e.truth_effect, e.truth_p);
+      effect_of(model, name, e.model_effect, e.model_p);
+      e.selected_in_truth = std::find(truth.selected.begin(), truth.selected.end(), name) != truth.selected.end();
+      e.selected_in_model = std::find(model.selected.begin(), model.selected.end(), name) != model.selected.end();
+      out.effects.push_back(e);
+    }
+  }
+
   // ---- (b) optimum ----------------------------------------------------------------------------------------------
   std::string reason;
   std::optional<TruthSurface> surface;
@@ -406,6 +426,12 @@ CampaignComparison compare_campaigns(const fs::path& truth_dir, const fs::path& 
   j["target_kg_s"] = truth.target_kg_s;
   j["selected"] = {{"truth", truth.selected}, {"model", model.selected}, {"same", out.same_selected},
                    {"only_in_truth", out.only_in_truth}, {"only_in_model", out.only_in_model}};
+  Json fj = Json::array();
+  for (const auto& e : out.effects)
+    fj.push_back({{"factor", e.factor}, {"truth_effect_kg_s", json_number(e.truth_effect)}, {"truth_p", json_number(e.truth_p)},
+                  {"model_effect_kg_s", json_number(e.model_effect)}, {"model_p", json_number(e.model_p)},
+                  {"selected_in_truth", e.selected_in_truth}, {"selected_in_model", e.selected_in_model}});
+  j["screening_effects"] = fj;
   Json oj = Json::array();
   for (const auto& f : out.optimum)
     oj.push_back({{"factor", f.name}, {"truth", json_number(f.truth_value)}, {"model", json_number(f.model_value)},
@@ -444,6 +470,15 @@ CampaignComparison compare_campaigns(const fs::path& truth_dir, const fs::path& 
      << "Truth: `" << truth_dir.string() << "` (" << shortened(truth.version) << "). Model: `" << model_dir.string() << "` ("
      << shortened(model.version) << "). Target " << fmt(truth.target_kg_s, 4) << " kg/s at " << fmt(truth.target_rpm, 4) << " r/min.\n\n## Findings\n\n";
   for (const auto& f : out.findings) md << "- " << f << "\n";
+  if (!out.effects.empty()) {
+    md << "\n## Screening effects (kg/s, mean at the high level minus mean at the low level)\n\n"
+       << "| factor | truth effect | truth p | model effect | model p | model − truth | selected (truth/model) |\n|---|---:|---:|---:|---:|---:|---|\n";
+    for (const auto& e : out.effects)
+      md << "| " << e.factor << " | " << fmt(e.truth_effect, 4) << " | " << (std::isfinite(e.truth_p) ? fmt_p(e.truth_p) : "–") << " | "
+         << fmt(e.model_effect, 4) << " | " << (std::isfinite(e.model_p) ? fmt_p(e.model_p) : "–") << " | "
+         << fmt(e.model_effect - e.truth_effect, 3) << " | " << (e.selected_in_truth ? "yes" : "no") << "/" << (e.selected_in_model ? "yes" : "no")
+         << " |\n";
+  }
   md << "\n## Calibrated parameters\n\n| factor | truth | model | model − truth | in truth half-ranges | selected (truth/model) |\n"
      << "|---|---:|---:|---:|---:|---|\n";
   auto cell = [](double v, int digits) { return std::isfinite(v) ? fmt(v, digits) : std::string("–"); };

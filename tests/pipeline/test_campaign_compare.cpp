@@ -103,6 +103,16 @@ TEST(CampaignCompare, PlantedMissingEffectIsFoundInSelectionOptimumAndPointError
   EXPECT_FALSE(c.same_selected);
   ASSERT_EQ(c.only_in_truth.size(), 1u);
   EXPECT_EQ(c.only_in_truth[0], "jkr_surface_energy");
+  // the screening effects: G's effect is 2 b_G = -0.222 kg/s in the truth (effect sd 0.002 sqrt(1/6 + 1/6)
+  // = 0.0012 kg/s; 5 sd allowed) and exactly 0 in the noise-free model
+  bool seen_g = false;
+  for (const auto& e : c.effects)
+    if (e.factor == "jkr_surface_energy") {
+      seen_g = true;
+      EXPECT_NEAR(e.truth_effect, 2 * jkr_linear, 5 * 0.0012);
+      EXPECT_NEAR(e.model_effect, 0.0, 1e-12);
+    }
+  EXPECT_TRUE(seen_g);
   // (b) the model leaves G at its hold (the centre, 0.3 J/m^2); the truth surface at that point misses the target
   ASSERT_TRUE(c.cross_check_available) << c.cross_check_reason;
   EXPECT_FALSE(c.target_inside_pi) << c.truth_surface_at_model_optimum_kg_s << " [" << c.pi_low_kg_s << ", " << c.pi_high_kg_s << "]";

@@ -66,12 +66,20 @@ struct FactorOptimum {
   double difference_in_truth_half_ranges = 0;
 };
 
+/// One factor's screening effect (mean at +1 minus mean at −1) in both campaigns.
+struct EffectComparison {
+  std::string factor;
+  double truth_effect = 0, truth_p = 0, model_effect = 0, model_p = 0;  ///< kg/s; p NaN when not tested
+  bool selected_in_truth = false, selected_in_model = false;
+};
+
 struct CampaignComparison {
   std::string truth_backend, model_backend;
   std::string truth_stopped, model_stopped;  ///< "stopped at the <stage> stage: <reason>"; empty: finished
   std::vector<std::string> truth_selected, model_selected;
   bool same_selected = false;                ///< the same set (order aside)
   std::vector<std::string> only_in_truth, only_in_model;
+  std::vector<EffectComparison> effects;     ///< screening effects, truth factor order (empty: a campaign did not screen)
   std::vector<FactorOptimum> optimum;
   // (b) the truth surface at the model optimum
   bool cross_check_available = false;
