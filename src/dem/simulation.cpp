@@ -805,17 +805,26 @@ void Simulation::step() {
   // also finds the largest displacement since the last list build (the list's needs_rebuild, fused and
   // parallel); the second half kick is fused into the force pass (per block, after its forces are complete).
   const auto& reference = list_.reference_positions();
+  const auto& radius = particles_.radius_m;
   const bool have_reference = reference.size() == n;
+  const double dt2 = dt * dt;
   double max_displacement2 = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : max_displacement2) if (n >= parallel_threshold)
+  double max_step_over_radius2 = 0.0;  // (|v| dt / r)^2: how far a sphere moves in one step, in its radii
+#pragma omp parallel for schedule(static) reduction(max : max_displacement2, max_step_over_radius2) if (n >= parallel_threshold)
   for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     v[i] += f[i] * (half / m[i]);
     w[i] += t[i] * (half / inertia[i]);
     x[i] += v[i] * dt;
+    max_step_over_radius2 = std::max(max_step_over_radius2, norm2(v[i]) * dt2 / (radius[i] * radius[i]));
     if (have_reference) max_displacement2 = std::max(max_displacement2, norm2(x[i] - reference[i]));
   }
   time_ += dt_;
+  // A sphere that moves more than half its radius in one step outruns the contact detection: it can pass through a
+  // wall or another sphere (it would leave the domain) and its contact forces are no longer resolved in time.
+  // A physical flow never does this at a Rayleigh-limited step (the speed would be ~0.5 r / dt, tens of m/s);
+  // it is the signature of an energy blow-up, so the run stops here with a diagnosis instead of going on.
+  if (max_step_over_radius2 > kMaxStepOverRadius * kMaxStepOverRadius) throw_runaway_particle();
   const double skin = list_.skin();
   // Same test as NeighborList::needs_rebuild: some particle moved more than skin/2 (NaN compares false, and
   // is caught by the finite check below).
@@ -840,6 +849,26 @@ void Simulation::step() {
                          "or particles created deeply overlapping; the last checkpoint written before this time is "
                          "still good");
   }
+}
+
+void Simulation::throw_runaway_particle() const {
+  const auto& v = particles_.velocity_m_s;
+  const auto& r = particles_.radius_m;
+  std::size_t worst = 0;
+  double worst_ratio = -1.0;
+  for (std::size_t i = 0; i < particles_.size(); ++i) {  // rare path: serial scan for the fastest sphere in radii per step
+    const double ratio = std::sqrt(norm2(v[i])) * dt_ / r[i];
+    if (ratio > worst_ratio) worst_ratio = ratio, worst = i;
+  }
+  const auto& p = particles_.position_m[worst];
+  throw NumericalError("DEM step " + std::to_string(static_cast<long long>(std::llround(time_ / dt_))) + " at t = " + format_value(time_) +
+                       " s: particle " + std::to_string(particles_.id[worst]) + " at (" + format_value(p.x) + ", " + format_value(p.y) + ", " +
+                       format_value(p.z) + ") m moves " + format_value(worst_ratio) + " of its radius per step (speed " +
+                       format_value(std::sqrt(norm2(v[worst]))) + " m/s, time step " + format_value(dt_) + " s; the limit is " +
+                       format_value(kMaxStepOverRadius) + "): an energy blow-up, the contact detection can no longer follow it. "
+                       "Likely cause: a time step too large for the contact stiffness (lower rayleigh_fraction or time_step_s), "
+                       "particles created deeply overlapping, or a wall moving too fast; the last checkpoint written before this "
+                       "time is still good");
 }
 
 void Simulation::run_steps(std::size_t steps) {

@@ -415,6 +415,28 @@ TEST(TimeStep, AutomaticFromRayleighAndUnstableFixedStepRejected) {
   EXPECT_NO_THROW(sphere_on_floor(ContactModelChoice{}, props, {}, {}, 1.0, 0.1 * t_r));
 }
 
+TEST(Runaway, SphereOutrunningTheContactDetectionStopsWithADiagnosis) {
+  // Resting sphere, step dt = 0.2 t_Rayleigh. A downward speed of 0.6 r / dt (0.1 above the limit of half a radius
+  // per step) would carry it through the floor in a few steps: the first step must throw, naming the particle,
+  // its speed and the fix. At 0.4 r / dt it is resolved: no throw in that step.
+  InteractionProperties props;
+  Single probe = sphere_on_floor(ContactModelChoice{}, props, {}, {});
+  const double dt = probe.sim->time_step_s();
+  const double v_limit = Simulation::kMaxStepOverRadius * radius / dt;
+  Single slow = sphere_on_floor(ContactModelChoice{}, props, {0, 0, -0.8 * v_limit}, {});
+  EXPECT_NO_THROW(slow.sim->step());
+  Single fast = sphere_on_floor(ContactModelChoice{}, props, {0, 0, -1.2 * v_limit}, {});
+  try {
+    fast.sim->step();
+    FAIL() << "expected a NumericalError";
+  } catch (const auger::NumericalError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("particle 0"), std::string::npos) << m;
+    EXPECT_NE(m.find("of its radius per step"), std::string::npos) << m;
+    EXPECT_NE(m.find("rayleigh_fraction"), std::string::npos) << m;
+  }
+}
+
 TEST(Parallel, ThreadedRunMatchesSerialRunExactly) {
   // Every particle sums its pair forces in list order whatever the block partition of the threaded force pass
   // (simulation.hpp, ForceBlocks), so the result must not depend on the thread count: positions must agree

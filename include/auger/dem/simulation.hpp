@@ -55,7 +55,12 @@ class Simulation {
   /// Builds pair models, chooses or checks the time step, builds the neighbour list and evaluates the initial
   /// forces. Called by step() when needed; call it again after adding particles, walls or materials.
   void initialize();
-  /// One velocity-Verlet step.
+  /// Largest distance a sphere may move in one step, in its own radii: beyond it step() throws NumericalError
+  /// naming the particle (an energy blow-up outruns the contact detection and would tunnel through walls).
+  static constexpr double kMaxStepOverRadius = 0.5;
+
+  /// One velocity-Verlet step. Throws NumericalError for a non-finite state or a sphere moving more than
+  /// kMaxStepOverRadius of its radius in the step.
   void step();
   void run_steps(std::size_t steps);
   /// Steps until the time is within half a step of `time_s`.
@@ -127,6 +132,7 @@ class Simulation {
   void read_checkpoint(const std::string& path);
 
  private:
+  [[noreturn]] void throw_runaway_particle() const;
   void prepare();  // validation, pair models, time step, slot arrays (no list, no forces)
   void rebuild(bool sort, const std::vector<std::size_t>* explicit_order = nullptr);
   /// Keeps the particles at these indices (increasing), removes the others (see remove_particles).
