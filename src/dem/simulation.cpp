@@ -807,16 +807,17 @@ void Simulation::step() {
   const auto& reference = list_.reference_positions();
   const auto& radius = particles_.radius_m;
   const bool have_reference = reference.size() == n;
-  const double dt2 = dt * dt;
+  // |v| dt > k r  <=>  |v|^2 > (k / dt)^2 r^2: one multiply per sphere, no division in the loop
+  const double runaway_factor2 = kMaxStepOverRadius * kMaxStepOverRadius / (dt * dt);
   double max_displacement2 = 0.0;
-  double max_step_over_radius2 = 0.0;  // (|v| dt / r)^2: how far a sphere moves in one step, in its radii
-#pragma omp parallel for schedule(static) reduction(max : max_displacement2, max_step_over_radius2) if (n >= parallel_threshold)
+  bool runaway = false;
+#pragma omp parallel for schedule(static) reduction(max : max_displacement2) reduction(|| : runaway) if (n >= parallel_threshold)
   for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
     const std::size_t i = static_cast<std::size_t>(ii);
     v[i] += f[i] * (half / m[i]);
     w[i] += t[i] * (half / inertia[i]);
     x[i] += v[i] * dt;
-    max_step_over_radius2 = std::max(max_step_over_radius2, norm2(v[i]) * dt2 / (radius[i] * radius[i]));
+    runaway = runaway || norm2(v[i]) > runaway_factor2 * radius[i] * radius[i];
     if (have_reference) max_displacement2 = std::max(max_displacement2, norm2(x[i] - reference[i]));
   }
   time_ += dt_;
@@ -824,7 +825,7 @@ void Simulation::step() {
   // wall or another sphere (it would leave the domain) and its contact forces are no longer resolved in time.
   // A physical flow never does this at a Rayleigh-limited step (the speed would be ~0.5 r / dt, tens of m/s);
   // it is the signature of an energy blow-up, so the run stops here with a diagnosis instead of going on.
-  if (max_step_over_radius2 > kMaxStepOverRadius * kMaxStepOverRadius) throw_runaway_particle();
+  if (runaway) throw_runaway_particle();
   const double skin = list_.skin();
   // Same test as NeighborList::needs_rebuild: some particle moved more than skin/2 (NaN compares false, and
   // is caught by the finite check below).

@@ -9,6 +9,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -126,11 +127,9 @@ TEST(CampaignCompare, PlantedMissingEffectIsFoundInSelectionOptimumAndPointError
   // missing term −(−0.111) x_G (n/100) up to the truth's noise (|z| < 5 for 37 draws)
   ASSERT_FALSE(c.points.empty());
   const auto truth_json = fs::path(p.truth / "campaign.json");
-  int checked = 0;
   for (const auto& pt : c.points) {
     ASSERT_TRUE(pt.ok) << pt.stage << " " << pt.point << ": " << pt.reason;
     EXPECT_NEAR(100 * (pt.model_kg_s - pt.truth_kg_s) / pt.truth_kg_s, pt.error_percent, 1e-9);
-    ++checked;
   }
   // parameters of each point from the written table of the truth campaign
   const auto pts = auger::io::read_csv(p.dir / "cmp" / "compare_points.csv");
@@ -148,7 +147,6 @@ TEST(CampaignCompare, PlantedMissingEffectIsFoundInSelectionOptimumAndPointError
     const double planted = -jkr_linear * x_g * speed / 100.0;
     EXPECT_NEAR(c.points[i].model_kg_s - c.points[i].truth_kg_s, planted, 5 * truth_noise_sd) << "point " << i;
   }
-  EXPECT_EQ(checked, static_cast<int>(c.points.size()));
   // the overall error is far above the noise: rms > 10 x (noise / mean flow)
   EXPECT_GT(c.errors.back().rms_percent, 10 * 100 * truth_noise_sd / 1.0);
   EXPECT_TRUE(c.model_version_matches);
@@ -193,36 +191,25 @@ TEST(CampaignCompare, BadInputIsRefusedWithTheFileAndTheFix) {
   } catch (const auger::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("campaign.json"), std::string::npos) << e.what();
   }
-  // a campaign.json of an older auger (no points)
-  {
-    fs::copy(p.model, p.dir / "old", fs::copy_options::recursive);
-    std::ifstream in(p.dir / "old" / "campaign.json");
-    auto j = nlohmann::json::parse(in);
-    in.close();
-    j.erase("points");
-    std::ofstream(p.dir / "old" / "campaign.json") << j.dump();
-    try {
-      compare_campaigns(p.truth, p.dir / "old", o);
-      FAIL() << "expected InputError";
-    } catch (const auger::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("run the campaign again"), std::string::npos) << e.what();
+  // the model campaign copied to `name` with its campaign.json edited: refused with `expected` in the message
+  auto refused_after_edit = [&](const std::string& name, const std::function<void(nlohmann::json&)>& edit, const std::string& expected) {
+    fs::copy(p.model, p.dir / name, fs::copy_options::recursive);
+    nlohmann::json j;
+    {
+      std::ifstream in(p.dir / name / "campaign.json");
+      j = nlohmann::json::parse(in);
     }
-  }
-  // a different factor set
-  {
-    fs::copy(p.model, p.dir / "other", fs::copy_options::recursive);
-    std::ifstream in(p.dir / "other" / "campaign.json");
-    auto j = nlohmann::json::parse(in);
-    in.close();
-    j["screening"]["effects"][0]["factor"] = "pp_cohesion";
-    std::ofstream(p.dir / "other" / "campaign.json") << j.dump();
+    edit(j);
+    std::ofstream(p.dir / name / "campaign.json") << j.dump();
     try {
-      compare_campaigns(p.truth, p.dir / "other", o);
-      FAIL() << "expected InputError";
+      compare_campaigns(p.truth, p.dir / name, o);
+      ADD_FAILURE() << name << ": expected InputError";
     } catch (const auger::InputError& e) {
-      EXPECT_NE(std::string(e.what()).find("different factors"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
     }
-  }
+  };
+  refused_after_edit("old", [](nlohmann::json& j) { j.erase("points"); }, "run the campaign again");  // an older auger
+  refused_after_edit("other", [](nlohmann::json& j) { j["screening"]["effects"][0]["factor"] = "pp_cohesion"; }, "different factors");
   // the model card changed after the campaign: compared, with a note that the model is not the one that ran
   {
     std::ofstream(p.model_card, std::ios::app) << "\n# edited\n";
