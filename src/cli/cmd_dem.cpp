@@ -33,6 +33,7 @@ struct DemSweepCliOptions {
   std::string rpms;
   int jobs = 1;
   int threads = 0;
+  double revolutions = 0.0;
   std::vector<std::string> sets;
   std::string out;
   std::string format = "text";
@@ -121,17 +122,19 @@ void run_sweep(const DemSweepCliOptions& o) {
   opts.out_dir = o.out;
   opts.jobs = o.jobs;
   opts.threads_per_run = o.threads;
+  opts.revolutions = o.revolutions;
   opts.progress = [](const std::string& line) { progress("dem sweep: " + line); };
   const pipeline::DemSweepResult sweep = pipeline::run_dem_sweep(c, rpms, opts);
   std::ostringstream t;
   t << "Speed sweep of " << c.name << " (" << rpms.size() << " speeds, " << sweep.jobs << " parallel runs, "
     << fmt(sweep.wall_time_s) << " s)\n"
-    << "   rpm   mass flow +- CI [kg/s]   bound [kg/s]   vol. eff.   fill   axial v [m/s]   torque [N m]   wall [s]\n";
+    << "   rpm   mass flow +- CI [kg/s]   bound [kg/s]   vol. eff.   fill   axial v [m/s]   torque [N m]   wall [s]   run [s]   batches\n";
   for (const auto& row : sweep.rows) {
     char line[256];
-    std::snprintf(line, sizeof line, "%6.4g   %9.4g +- %-9.3g   %12.4g   %9.4g   %5.3g   %13.4g   %12.4g   %8.3g\n",
+    std::snprintf(line, sizeof line, "%6.4g   %9.4g +- %-9.3g   %12.4g   %9.4g   %5.3g   %13.4g   %12.4g   %8.3g   %7.4g   %7zu%s\n",
                   row.rpm, row.mass_flow_kg_s, row.mass_flow_ci_kg_s, row.plug_flow_bound_kg_s,
-                  row.volumetric_efficiency, row.fill_ratio, row.axial_velocity_m_s, row.torque_nm, row.wall_time_s);
+                  row.volumetric_efficiency, row.fill_ratio, row.axial_velocity_m_s, row.torque_nm, row.wall_time_s,
+                  row.duration_s, row.batches, row.enough_data ? "" : " (fewer than the card's batches)");
     t << line;
   }
   for (const auto& f : sweep.files) t << "wrote " << f.string() << "\n";
@@ -211,6 +214,10 @@ const CommandRegistrar reg(60, [](CLI::App& app) {
                     "OpenMP threads of each run (default: OMP_NUM_THREADS if set, else cores/jobs); on a loaded "
                     "machine use 1")
         ->check(CLI::Range(0, 4096));
+    cmd->add_option("--revolutions", o->revolutions,
+                    "run every speed for this many screw revolutions (run.duration_s = N*60/rpm; the same number "
+                    "of one-revolution batches at every speed; default: the card's run.duration_s)")
+        ->check(CLI::PositiveNumber);
     cmd->add_option("--set", o->sets, "KEY=VALUE card override for every run (repeatable)");
     cmd->add_option("--out", o->out, "output directory: sweep.csv, sweep.json, mass_flow_vs_speed.png, rpm_*/")
         ->required();

@@ -683,11 +683,19 @@ int sweep_threads_per_run(int jobs) {
 DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, const DemSweepOptions& options) {
   if (rpms.empty()) throw InputError("dem sweep", "no speed given", "give at least one speed");
   if (options.jobs < 1) throw InputError("--jobs", std::to_string(options.jobs), "give at least 1");
-  // Each speed goes through the case card's own check (positive, inside the geometry's operating range).
+  if (!std::isfinite(options.revolutions) || options.revolutions < 0.0) {
+    throw InputError("--revolutions", io::format_double(options.revolutions),
+                     "give a positive number of screw revolutions per run (0: the card's run.duration_s)");
+  }
+  // Each speed goes through the case card's own check (positive, inside the geometry's operating range); a
+  // duration in revolutions goes through run.duration_s's range.
   std::vector<DemCase> cases;
   for (double rpm : rpms) {
     DemCase ci = c;
     apply_overrides(ci, {{"operation.speed_rpm", io::format_double(rpm)}});
+    if (options.revolutions > 0.0) {
+      apply_overrides(ci, {{"run.duration_s", io::format_double(options.revolutions * 60.0 / rpm)}});
+    }
     cases.push_back(std::move(ci));
   }
   DemSweepResult out;
@@ -746,6 +754,9 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
     const auto& r = outcomes[k].result;
     DemSweepRow row;
     row.rpm = rpms[k];
+    row.duration_s = cases[k].conveyor.duration_s;
+    row.batches = r.mass_flow.estimate.batches;
+    row.enough_data = r.mass_flow.enough_data;
     row.mass_flow_kg_s = r.mass_flow_kg_s;
     row.mass_flow_ci_kg_s = r.mass_flow_ci_kg_s;
     row.fill_ratio = r.fill_ratio.mean;
@@ -763,11 +774,12 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
   if (!options.out_dir.empty()) {
     io::CsvWriter table({"rpm", "mass_flow_kg_s", "mass_flow_ci_kg_s", "fill_ratio", "axial_velocity_m_s",
                          "torque_Nm", "power_W", "plug_flow_bound_kg_s", "volumetric_efficiency", "steady_start_s",
-                         "wall_time_s"});
+                         "wall_time_s", "duration_s", "batches", "enough_data"});
     for (const auto& row : out.rows) {
       table.row(std::vector<double>{row.rpm, row.mass_flow_kg_s, row.mass_flow_ci_kg_s, row.fill_ratio,
                                     row.axial_velocity_m_s, row.torque_nm, row.power_w, row.plug_flow_bound_kg_s,
-                                    row.volumetric_efficiency, row.steady_start_s, row.wall_time_s});
+                                    row.volumetric_efficiency, row.steady_start_s, row.wall_time_s, row.duration_s,
+                                    static_cast<double>(row.batches), row.enough_data ? 1.0 : 0.0});
     }
     table.write(options.out_dir / "sweep.csv");
     out.files.push_back(options.out_dir / "sweep.csv");
@@ -822,7 +834,10 @@ io::Json sweep_json(const DemCase& c, const DemSweepResult& sweep) {
                     {"plug_flow_bound_kg_s", io::json_number(row.plug_flow_bound_kg_s)},
                     {"volumetric_efficiency", io::json_number(row.volumetric_efficiency)},
                     {"steady_start_s", io::json_number(row.steady_start_s)},
-                    {"wall_time_s", io::json_number(row.wall_time_s)}});
+                    {"wall_time_s", io::json_number(row.wall_time_s)},
+                    {"duration_s", io::json_number(row.duration_s)},
+                    {"batches", row.batches},
+                    {"enough_data", row.enough_data}});
   }
   return {{"case", c.name},
           {"overrides", overrides_text(c.overrides)},

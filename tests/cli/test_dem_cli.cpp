@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "auger/io/csv.hpp"
 #include "cli_runner.hpp"
 
 using namespace auger::test;
@@ -113,6 +114,37 @@ TEST(DemCli, SweepWritesTableJsonAndChart) {
   const auto bad = run_auger("dem sweep " + cases + "tiny_periodic.toml --rpm 100,400 --out " + dir.string());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("150"), std::string::npos) << bad.err;
+}
+
+TEST(DemCli, SweepInRevolutionsRunsEverySpeedForTheSameNumberOfTurns) {
+  // --revolutions N: each speed runs N·60/rpm seconds (0.25 revolutions: 0.25 s at 60, 0.125 s at 120 r/min); the
+  // table says so, and each run's own samples end within one sample window of that simulated time.
+  const auto dir = scratch_dir("dem_sweep_revolutions");
+  const auto r = run_auger("dem sweep " + cases + "tiny_periodic.toml --rpm 60,120 --revolutions 0.25 --jobs 2 " +
+                           "--set run.duration_s=5 --format json --out " + dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["rows"].size(), 2u);
+  for (const auto& row : j["rows"]) {
+    const double rpm = row["rpm"].get<double>();
+    const double expected = 0.25 * 60.0 / rpm;
+    EXPECT_NEAR(row["duration_s"].get<double>(), expected, 1e-12) << rpm;
+    EXPECT_GE(row["batches"].get<int>(), 2) << rpm;
+    const auto table = auger::io::read_csv(dir / ("rpm_" + auger::io::format_double(rpm)) / "samples.csv");
+    const auto t = table.numeric_column("time_s");
+    ASSERT_GE(t.size(), 2u);
+    // Windows of equal length w from the run's start (the first ends at w); the last complete one ends within
+    // one window of the end.
+    const double w = t[1] - t[0], run_time = t.back() - (t.front() - w);
+    EXPECT_GT(run_time, expected - w) << rpm;
+    EXPECT_LE(run_time, expected + 1e-9) << rpm;
+  }
+  const auto csv = slurp(dir / "sweep.csv");
+  EXPECT_NE(csv.find("duration_s,batches,enough_data"), std::string::npos) << csv;
+  // Not a count of revolutions: refused before anything runs.
+  const auto bad = run_auger("dem sweep " + cases + "tiny_periodic.toml --rpm 60 --revolutions -2 --out " + dir.string());
+  EXPECT_EQ(bad.exit_code, 2) << bad.err;
+  EXPECT_NE(bad.err.find("--revolutions"), std::string::npos) << bad.err;
 }
 
 TEST(DemCli, CheckpointAndResumeGiveTheUninterruptedRecord) {

@@ -88,11 +88,18 @@ struct DemSweepOptions {
   int jobs = 1;                         ///< runs at the same time (threads)
   /// OpenMP threads of each run: > 0 that many; 0 OMP_NUM_THREADS (its first value) when set, else cores/jobs.
   int threads_per_run = 0;
+  /// > 0: every run lasts this many screw revolutions (run.duration_s = revolutions · 60/rpm, set per speed
+  /// through the card's schema), so that every speed gets the same number of one-revolution batches; 0: the
+  /// card's run.duration_s for every speed.
+  double revolutions = 0.0;
   std::function<void(const std::string&)> progress;
 };
 
 struct DemSweepRow {
   double rpm = 0.0;
+  double duration_s = 0.0;              ///< simulated time of the run (after the pre-fill)
+  std::size_t batches = 0;              ///< batch means behind the CI (full conveyor: whole revolutions)
+  bool enough_data = false;             ///< the card's batch count reached after the warm-up cut
   double mass_flow_kg_s = 0.0, mass_flow_ci_kg_s = 0.0;
   double fill_ratio = 0.0, axial_velocity_m_s = 0.0, torque_nm = 0.0, power_w = 0.0;
   double plug_flow_bound_kg_s = 0.0, volumetric_efficiency = 0.0;
