@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <stdexcept>
 #include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
@@ -48,7 +49,10 @@ const fs::path auger_exe = std::getenv("AUGER_EXE") != nullptr ? fs::path(std::g
                                                                 : fs::path(AUGER_BINARY_DIR) / "auger";
 const fs::path case_card = fs::path(AUGER_SOURCE_DIR) / "models" / "cases" / "tiny_periodic.toml";
 
+// One folder per test: ctest -j runs these tests at the same time, and a test that wiped the common parent
+// removed another's files under it (seen 2026-12-20: "cannot set permissions ... readonly/locked").
 fs::path scratch(const std::string& name) {
+  if (name.empty()) throw std::invalid_argument("scratch: give each test its own folder name");
   const fs::path dir = fs::path(AUGER_BINARY_DIR) / "test-scratch" / "kill_resume" / name;
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -160,7 +164,7 @@ TEST(KillResume, DemRunKilledAtRandomMomentsResumesToTheUninterruptedResult) {
   if (!supports_checkpoints()) GTEST_SKIP() << "auger dem run has no --checkpoint-every yet";
 
   // Reference: one uninterrupted run with the same options (a checkpoint at every output step).
-  const fs::path base = scratch("");
+  const fs::path base = scratch("random_kills");
   const fs::path ref = base / "reference";
   const std::vector<std::string> run_args = {"dem", "run", case_card.string(), "--checkpoint-every", "1",
                                              "--format", "json"};
