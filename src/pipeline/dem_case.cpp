@@ -692,10 +692,12 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
   std::vector<DemCase> cases;
   for (double rpm : rpms) {
     DemCase ci = c;
-    apply_overrides(ci, {{"operation.speed_rpm", io::format_double(rpm)}});
+    // One call: each apply_overrides reloads the case from its cards.
+    CardOverrides per_speed = {{"operation.speed_rpm", io::format_double(rpm)}};
     if (options.revolutions > 0.0) {
-      apply_overrides(ci, {{"run.duration_s", io::format_double(options.revolutions * 60.0 / rpm)}});
+      per_speed.emplace_back("run.duration_s", io::format_double(options.revolutions * 60.0 / rpm));
     }
+    apply_overrides(ci, per_speed);
     cases.push_back(std::move(ci));
   }
   DemSweepResult out;

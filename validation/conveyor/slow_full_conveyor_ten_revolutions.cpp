@@ -21,6 +21,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numeric>
 #include <cstdio>
 #include <filesystem>
 
@@ -28,20 +29,6 @@
 #include "auger/pipeline/dem_case.hpp"
 
 using namespace auger;
-
-namespace {
-double mean_of(const std::vector<double>& v, std::size_t from, std::size_t to) {
-  double s = 0.0;
-  for (std::size_t i = from; i < to; ++i) s += v[i];
-  return s / static_cast<double>(to - from);
-}
-double variance_of(const std::vector<double>& v, std::size_t from, std::size_t to) {
-  const double m = mean_of(v, from, to);
-  double s = 0.0;
-  for (std::size_t i = from; i < to; ++i) s += (v[i] - m) * (v[i] - m);
-  return s / static_cast<double>(to - from - 1);
-}
-}  // namespace
 
 TEST(ConveyorValidationSlow, FullConveyorTwentyRevolutionsGiveATenBatchInterval) {
   const auto card = std::filesystem::path(AUGER_SOURCE_DIR) / "models" / "cases" / "study_full.toml";
@@ -84,15 +71,25 @@ TEST(ConveyorValidationSlow, FullConveyorTwentyRevolutionsGiveATenBatchInterval)
   ASSERT_EQ(cycles.size(), ss.cycles);
   const std::size_t from = ss.warmup_cycles, mid = from + (cycles.size() - from) / 2, to = cycles.size();
   ASSERT_GE(mid - from, 3u);
-  const double m1 = mean_of(cycles, from, mid), m2 = mean_of(cycles, mid, to);
-  const double se = std::sqrt(variance_of(cycles, from, mid) / static_cast<double>(mid - from) +
-                              variance_of(cycles, mid, to) / static_cast<double>(to - mid));
+  // Each half as batches of one revolution: its mean and standard error s/sqrt(n).
+  const auto half = [&](std::size_t a, std::size_t b) {
+    const std::vector<double> v(cycles.begin() + static_cast<std::ptrdiff_t>(a),
+                                cycles.begin() + static_cast<std::ptrdiff_t>(b));
+    return dem::batch_means(v, v.size());
+  };
+  const auto h1 = half(from, mid), h2 = half(mid, to);
+  const double m1 = h1.mean, m2 = h2.mean;
+  const double se = std::hypot(h1.standard_error, h2.standard_error);
   std::printf("revolution means:");
   for (double v : cycles) std::printf(" %.4f", v);
   std::printf("\nsteady halves %.4f and %.4f kg/s, difference %.4f, its standard error %.4f\n", m1, m2, m2 - m1, se);
   EXPECT_LT(std::abs(m2 - m1), 3.0 * se);
   // The batch-means mean is the mean of the kept revolutions (one-revolution batches from the end).
-  EXPECT_NEAR(ss.estimate.mean, mean_of(cycles, to - ss.estimate.samples_used, to), 1e-9 * r.mass_flow_kg_s);
+  const std::size_t used = ss.estimate.samples_used;
+  EXPECT_NEAR(ss.estimate.mean,
+              std::accumulate(cycles.end() - static_cast<std::ptrdiff_t>(used), cycles.end(), 0.0) /
+                  static_cast<double>(used),
+              1e-9 * r.mass_flow_kg_s);
 
   double sensor_mass = 0.0, t_prev = first_start;
   for (const auto& s : r.samples) {
