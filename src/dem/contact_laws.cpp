@@ -46,7 +46,7 @@ double jkr_contact_radius_nothrow(double overlap_m, double r_eff_m, double e_eff
     // Allow round-off right at the turning point; below it no contact exists.
     return overlap_m < delta_turn - 1e-12 * std::abs(delta_turn) ? nan : x_turn * x_turn;
   }
-  const double x = jkr_sqrt_contact_radius(overlap_m, r_eff_m, c, x_turn, guess_m);
+  const double x = jkr_sqrt_contact_radius(overlap_m, r_eff_m, 1.0 / r_eff_m, c, x_turn, guess_m);
   return x * x;
 }
 

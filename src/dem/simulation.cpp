@@ -502,78 +502,6 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     length[axis] = settings_.box.hi[axis] - settings_.box.lo[axis];
     half_length[axis] = 0.5 * length[axis];
   }
-  auto shift = [&](double& c, int axis) {
-    if (!periodic[axis]) return;
-    if (c > half_length[axis]) c -= length[axis];
-    else if (c < -half_length[axis]) c += length[axis];
-  };
-  // One pair: its force on the first particle and the torques on both into `result`, the history updated.
-  // Returns false (history reset where needed) when the pair exerts no force. `memo_*`: R*^{1/3} of the last
-  // JKR contact of this thread, one cube root per distinct R* (one in a monodisperse bed).
-  auto evaluate_pair = [&](std::size_t k, std::uint32_t i, std::uint32_t j, PairOutput& result, double& memo_r_eff,
-                           double& memo_cbrt_r_eff) AUGER_DEM_LAMBDA_INLINE -> bool {
-    Vec3 d = x[i] - x[j];
-    shift(d.x, 0);
-    shift(d.y, 1);
-    shift(d.z, 2);
-    const double dist2 = norm2(d);
-    const double contact_distance = radius[i] + radius[j];
-    const double reach = contact_distance + range;
-    ContactHistory& history = history_of[k];
-    // Cheap rejection: squared distance first, no square root for pairs that do not touch.
-    if (dist2 >= reach * reach || dist2 == 0.0 || (!Cohesive && dist2 >= contact_distance * contact_distance)) {
-      if (!is_default(history)) history = ContactHistory{};
-      return false;
-    }
-    const double dist = std::sqrt(dist2);
-    const double inverse_dist = 1.0 / dist;
-    ContactKinematics kin;
-    kin.normal = d * inverse_dist;
-    kin.overlap_m = contact_distance - dist;
-    kin.r_eff_m = radius[i] * radius[j] / contact_distance;
-    kin.m_eff_kg = mass[i] * mass[j] / (mass[i] + mass[j]);
-    const double lever_i = radius[i] - 0.5 * kin.overlap_m;
-    const double lever_j = radius[j] - 0.5 * kin.overlap_m;
-    kin.velocity_m_s = (v[i] + cross(w[i], kin.normal * -lever_i)) - (v[j] + cross(w[j], kin.normal * lever_j));
-    if constexpr (Rolling) {
-      kin.angular_velocity_rad_s = w[i] - w[j];
-      if (need_rolling_inertia) {
-        const double ri = inertia[i] + mass[i] * radius[i] * radius[i];
-        const double rj = inertia[j] + mass[j] * radius[j] * radius[j];
-        kin.rolling_inertia_kg_m2 = ri * rj / (ri + rj);
-      }
-    }
-    if constexpr (Cohesive) {
-      if (kin.r_eff_m != memo_r_eff) {
-        memo_r_eff = kin.r_eff_m;
-        memo_cbrt_r_eff = std::cbrt(memo_r_eff);
-      }
-      kin.cbrt_r_eff = memo_cbrt_r_eff;
-    } else {
-      (void)memo_r_eff;
-      (void)memo_cbrt_r_eff;
-    }
-    const PairModel& model =
-        single_model ? models[0] : models[static_cast<std::size_t>(material[i]) * material_count + material[j]];
-    ContactForce out;
-    if (!evaluate_contact(model, kin, dt, history, out)) return false;
-    const Vec3 lever_torque = cross(kin.normal, out.tangential_force_n);
-    result.force_n = out.force_n;
-    result.torque_first_nm = lever_torque * -lever_i;
-    result.torque_second_nm = lever_torque * -lever_j;
-    if constexpr (Rolling) {
-      result.torque_first_nm += out.rolling_torque_nm;
-      result.torque_second_nm -= out.rolling_torque_nm;
-      if (out.rolling_force_n > 0.0) {  // own-spin rolling friction (EDEM standard), each particle from its own ω
-        const Vec3 roll_i = w[i] - kin.normal * dot(kin.normal, w[i]);
-        const Vec3 roll_j = w[j] - kin.normal * dot(kin.normal, w[j]);
-        result.torque_first_nm -= normalized_or_zero(roll_i) * (out.rolling_force_n * radius[i]);
-        result.torque_second_nm -= normalized_or_zero(roll_j) * (out.rolling_force_n * radius[j]);
-      }
-    }
-    return true;
-  };
-
   const std::size_t wall_count = walls_.size();
   const double wall_range = wall_range_m_;
   // Some wall may move, or the masks are not of this particle set: every particle is searched (against every
@@ -598,6 +526,90 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     const std::size_t thread = 0;
     const std::size_t team = 1;
 #endif
+    auto shift = [=](double& c, int axis) {
+      if (!periodic[axis]) return;
+      if (c > half_length[axis]) c -= length[axis];
+      else if (c < -half_length[axis]) c += length[axis];
+    };
+    // One pair: its force on the first particle and the torques on both into `result`, the history updated.
+    // Returns false (history reset where needed) when the pair exerts no force. `memo_*`: R*^{1/3} of the last
+    // JKR contact of this thread, one cube root per distinct R* (one in a monodisperse bed). Defined inside the
+    // parallel region and capturing by value, so that the array pointers stay in registers instead of being
+    // reloaded through the shared variables after every store.
+    auto evaluate_pair = [=](std::size_t k, std::uint32_t i, std::uint32_t j, PairOutput& result, double& memo_r_eff,
+                             double& memo_cbrt_r_eff) AUGER_DEM_LAMBDA_INLINE -> bool {
+      Vec3 d = x[i] - x[j];
+      shift(d.x, 0);
+      shift(d.y, 1);
+      shift(d.z, 2);
+      const double dist2 = norm2(d);
+      const double contact_distance = radius[i] + radius[j];
+      const double reach = contact_distance + range;
+      ContactHistory& history = history_of[k];
+      // Cheap rejection: squared distance first, no square root for pairs that do not touch.
+      if (dist2 >= reach * reach || dist2 == 0.0 || (!Cohesive && dist2 >= contact_distance * contact_distance)) {
+        if (!is_default(history)) history = ContactHistory{};
+        return false;
+      }
+      const double dist = std::sqrt(dist2);
+      const double inverse_dist = 1.0 / dist;
+      ContactKinematics kin;
+      kin.normal = d * inverse_dist;
+      kin.overlap_m = contact_distance - dist;
+      // R* = r_i r_j/(r_i + r_j), m* = m_i m_j/(m_i + m_j) (and 1/R* for JKR) from one shared division.
+      const double mass_sum = mass[i] + mass[j];
+      const double radius_product = radius[i] * radius[j];
+      if constexpr (Cohesive) {
+        const double inverse_all = 1.0 / (radius_product * contact_distance * mass_sum);
+        kin.r_eff_m = radius_product * radius_product * mass_sum * inverse_all;
+        kin.inverse_r_eff_per_m = contact_distance * contact_distance * mass_sum * inverse_all;
+        kin.m_eff_kg = mass[i] * mass[j] * radius_product * contact_distance * inverse_all;
+      } else {
+        const double inverse_sums = 1.0 / (contact_distance * mass_sum);
+        kin.r_eff_m = radius_product * mass_sum * inverse_sums;
+        kin.m_eff_kg = mass[i] * mass[j] * contact_distance * inverse_sums;
+      }
+      const double lever_i = radius[i] - 0.5 * kin.overlap_m;
+      const double lever_j = radius[j] - 0.5 * kin.overlap_m;
+      kin.velocity_m_s = (v[i] + cross(w[i], kin.normal * -lever_i)) - (v[j] + cross(w[j], kin.normal * lever_j));
+      if constexpr (Rolling) {
+        kin.angular_velocity_rad_s = w[i] - w[j];
+        if (need_rolling_inertia) {
+          const double ri = inertia[i] + mass[i] * radius[i] * radius[i];
+          const double rj = inertia[j] + mass[j] * radius[j] * radius[j];
+          kin.rolling_inertia_kg_m2 = ri * rj / (ri + rj);
+        }
+      }
+      if constexpr (Cohesive) {
+        if (kin.r_eff_m != memo_r_eff) {
+          memo_r_eff = kin.r_eff_m;
+          memo_cbrt_r_eff = std::cbrt(memo_r_eff);
+        }
+        kin.cbrt_r_eff = memo_cbrt_r_eff;
+      } else {
+        (void)memo_r_eff;
+        (void)memo_cbrt_r_eff;
+      }
+      const PairModel& model =
+          single_model ? models[0] : models[static_cast<std::size_t>(material[i]) * material_count + material[j]];
+      ContactForce out;
+      if (!evaluate_contact(model, kin, dt, history, out)) return false;
+      const Vec3 lever_torque = cross(kin.normal, out.tangential_force_n);
+      result.force_n = out.force_n;
+      result.torque_first_nm = lever_torque * -lever_i;
+      result.torque_second_nm = lever_torque * -lever_j;
+      if constexpr (Rolling) {
+        result.torque_first_nm += out.rolling_torque_nm;
+        result.torque_second_nm -= out.rolling_torque_nm;
+        if (out.rolling_force_n > 0.0) {  // own-spin rolling friction (EDEM standard), each particle from its own ω
+          const Vec3 roll_i = w[i] - kin.normal * dot(kin.normal, w[i]);
+          const Vec3 roll_j = w[j] - kin.normal * dot(kin.normal, w[j]);
+          result.torque_first_nm -= normalized_or_zero(roll_i) * (out.rolling_force_n * radius[i]);
+          result.torque_second_nm -= normalized_or_zero(roll_j) * (out.rolling_force_n * radius[j]);
+        }
+      }
+      return true;
+    };
     double memo_r_eff = -1.0, memo_cbrt_r_eff = 0.0;
     std::vector<WallContact>& buffer = thread_wall_buffers_[thread];
     std::vector<WallLoad>& local_loads = thread_wall_loads_[thread];
@@ -636,11 +648,14 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
           torque[i] += output[k].torque_first_nm;
           continue;
         }
-        PairOutput& result = output[k];
+        // Evaluated into a local and stored once (remove_particles reads the record): adding from the stored
+        // record would reload what was just written, a store-to-load forwarding stall on every contact.
+        PairOutput result;
         const bool touching = evaluate_pair(k, i, j, result, memo_r_eff, memo_cbrt_r_eff);
         active_of[k] = touching ? 1 : 0;
         if (!touching) continue;
         ++pair_active;
+        output[k] = result;
         force[i] += result.force_n;
         torque[i] += result.torque_first_nm;
         force[j] -= result.force_n;

@@ -1,7 +1,9 @@
 // Contact kernels against closed forms (Johnson 1985; Johnson, Kendall & Roberts 1971; Mindlin 1949).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "auger/core/error.hpp"
@@ -180,4 +182,58 @@ TEST(Jkr, WarmStartedSolveAgreesWithColdSolve) {
     }
   }
   EXPECT_TRUE(std::isnan(jkr_contact_radius_nothrow(-2.0 * x, r_eff, e_eff, gamma_flour)));
+}
+
+TEST(Jkr, WarmStartedStepsMatchAnExtendedPrecisionSolve) {
+  // The force loop solves once per step from the last step's radius and stops when Newton's own error estimate,
+  // f''/(2f')·(correction)², is below round-off (no confirming extra step). Along a slow loading and unloading
+  // path (0.1 % of the separation scale per step, as in a settled bed) and along fast jumps, every warm-started
+  // root equals a long-double Newton solve of the same equation within 4 ulp.
+  const double x = jkr_separation_scale(r_eff, e_eff, gamma_flour);
+  const double c = std::sqrt(4.0 * pi * gamma_flour / e_eff);
+  const double x_turn = std::cbrt(c * r_eff / 4.0);
+  auto reference = [&](double delta) {
+    long double s = std::sqrt(std::sqrt(2.0L * r_eff * std::abs(delta))) + std::cbrt(2.0L * c * r_eff);
+    for (int i = 0; i < 200; ++i) {
+      const long double f = s * s * s * s / r_eff - c * s - delta;
+      const long double next = s - f / (4.0L * s * s * s / r_eff - c);
+      if (next == s) break;
+      s = next;
+    }
+    return static_cast<double>(s);
+  };
+  double guess = 0.0;
+  auto check = [&](double delta) {
+    const double s = jkr_sqrt_contact_radius(delta, r_eff, 1.0 / r_eff, c, x_turn, guess);
+    const double exact = reference(delta);
+    EXPECT_NEAR(s, exact, 4.0 * std::numeric_limits<double>::epsilon() * exact) << "delta/X " << delta / x;
+    guess = s * s;
+  };
+  for (double delta = 0.0; delta < 20.0 * x; delta += 1e-3 * x) check(delta);     // slow loading
+  for (double delta = 20.0 * x; delta > -0.9 * x; delta -= 1e-3 * x) check(delta);  // slow unloading
+  for (double delta : {5.0 * x, -0.5 * x, 50.0 * x, 0.0, 10.0 * x}) check(delta);   // jumps
+}
+
+TEST(TangentialHistory, RotationOntoTheTangentPlaneKeepsLengthAndDirection) {
+  // Against the exact projection and rescaling, for normals turned by 1e-9 to 1 rad from the plane the vector
+  // lay in: the result lies in the new plane (1e-15 of its length), keeps the length (4 ulp) and points along
+  // the projected vector (1e-15).
+  const Vec3 v0{3e-7, -1e-7, 0.0};  // a spring in the plane z = 0, normal (0, 0, 1)
+  for (double angle = 1e-9; angle < 1.0; angle *= 3.7) {
+    const Vec3 n{std::sin(angle) * 0.6, std::sin(angle) * 0.8, std::cos(angle)};
+    Vec3 v = v0;
+    rotate_onto_tangent_plane(v, n);
+    const Vec3 projected = v0 - n * dot(n, v0);
+    const Vec3 exact = projected * std::sqrt(norm2(v0) / norm2(projected));
+    const double length = std::sqrt(norm2(v0));
+    EXPECT_LE(std::abs(dot(v, n)), 1e-15 * length) << "angle " << angle;
+    EXPECT_NEAR(std::sqrt(norm2(v)), length, 4.0 * std::numeric_limits<double>::epsilon() * length) << "angle " << angle;
+    EXPECT_LE(std::sqrt(norm2(v - exact)), 1e-15 * length) << "angle " << angle;
+  }
+  Vec3 zero{};
+  rotate_onto_tangent_plane(zero, Vec3{0.0, 0.0, 1.0});
+  EXPECT_EQ(norm2(zero), 0.0);
+  Vec3 along{0.0, 0.0, 2e-7};  // along the normal: nothing tangential is left
+  rotate_onto_tangent_plane(along, Vec3{0.0, 0.0, 1.0});
+  EXPECT_EQ(norm2(along), 0.0);
 }

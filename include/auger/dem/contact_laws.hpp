@@ -81,13 +81,13 @@ double jkr_contact_radius_nothrow(double overlap_m, double r_eff_m, double e_eff
                                   double guess_m = 0.0) noexcept;
 
 /// Newton core of the stable-branch JKR solve, without argument checks, for the force loop: returns x = √a
-/// for overlap δ >= δ_turn, with c = √(4πγ/E*) and x_turn = (cR*/4)^{1/3} precomputed by the caller and
+/// for overlap δ >= δ_turn, with 1/R*, c = √(4πγ/E*) and x_turn = (cR*/4)^{1/3} precomputed by the caller and
 /// `guess_m` > 0 the previous contact radius (or 0). f(x) = x⁴/R* − c·x − δ is convex and increasing for
 /// x >= x_turn, so Newton from above the root decreases monotonically to it, and one step from below lands
 /// above it; the safeguard keeps the iterate on the stable branch.
-inline double jkr_sqrt_contact_radius(double overlap_m, double r_eff_m, double c, double x_turn,
-                                      double guess_m) noexcept {
-  const double inv_r = 1.0 / r_eff_m;
+inline double jkr_sqrt_contact_radius(double overlap_m, double r_eff_m, double inverse_r_eff_per_m, double c,
+                                      double x_turn, double guess_m) noexcept {
+  const double inv_r = inverse_r_eff_per_m;
   double x = 0.0;
   if (guess_m > 0.0) x = std::sqrt(guess_m);
   if (!(x >= 1.001 * x_turn)) {
@@ -99,8 +99,20 @@ inline double jkr_sqrt_contact_radius(double overlap_m, double r_eff_m, double c
     const double f = x3 * x * inv_r - c * x - overlap_m;
     const double slope = 4.0 * x3 * inv_r - c;
     if (!(slope > 0.0)) break;  // at the turning point to round-off
-    double next = x - f / slope;
-    if (next < x_turn) next = x_turn;  // safeguard: never leave the stable branch
+    const double inverse_slope = 1.0 / slope;
+    const double correction = f * inverse_slope;
+    double next = x - correction;
+    if (next < x_turn) {  // safeguard: never leave the stable branch
+      next = x_turn;
+    } else {
+      // Newton's error after this step is e' = f''(x)/(2f'(x))·e² to leading order (e ≈ the correction):
+      // once that is below round-off the step is the last one, without a further step to confirm it.
+      const double curvature_over_slope = 6.0 * x * x * inv_r * inverse_slope;  // f''/(2f'), f'' = 12x²/R*
+      if (curvature_over_slope * correction * correction <= 1e-17 * x) {
+        x = next;
+        break;
+      }
+    }
     if (std::abs(x - next) <= 1e-15 * x) {
       x = next;
       break;
@@ -158,6 +170,21 @@ double restitution_damping_ratio(double restitution);
 /// stiffness (2E*a normal, 8G*a tangential). Damping force F_d = −η·v.
 inline double restitution_damping_coefficient(double beta, double stiffness_n_m, double m_eff_kg) {
   return -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(stiffness_n_m * m_eff_kg);
+}
+
+/// Rotates a tangential history vector (spring displacement, load, rolling torque) into the tangent plane of
+/// the current unit normal n, keeping its length (projection and rescaling of the spring; Luding, Granular
+/// Matter 10 (2008) 235): the normal part p = n·v is removed and the rest scaled by √(|v|²/|v_t|²) =
+/// √(1 + ε), ε = p²/|v_t|². In one step the normal turns little, so ε is tiny; below 1e-8 the root is
+/// 1 + ε/2 to round-off (the next term, ε²/8, is below 1.3e-17), which saves the square root.
+inline void rotate_onto_tangent_plane(Vec3& v, const Vec3& n) noexcept {
+  const double out_of_plane = dot(n, v);
+  if (out_of_plane == 0.0) return;  // already in the plane, or zero (a fresh contact)
+  v -= n * out_of_plane;
+  const double in_plane2 = norm2(v);
+  if (!(in_plane2 > 0.0)) return;  // v was along n: nothing tangential is left
+  const double ratio = out_of_plane * out_of_plane / in_plane2;
+  v *= ratio < 1e-8 ? 1.0 + 0.5 * ratio : std::sqrt(1.0 + ratio);
 }
 
 /// Normal elastic stiffness S_n = 2E*a (Hertz and JKR; Johnson 1985)  [N/m].

@@ -168,6 +168,7 @@ struct ContactKinematics {
   Vec3 angular_velocity_rad_s;       ///< ω_i − ω_j
   double rolling_inertia_kg_m2 = 0.0;  ///< I_r for EPSD damping: 1/I_r = Σ 1/(I_k + m_k r_k²)
   double cbrt_r_eff = 0.0;           ///< R*^{1/3} when the caller knows it (JKR), else 0 (computed)
+  double inverse_r_eff_per_m = 0.0;  ///< 1/R* when the caller knows it (JKR), else 0 (computed)
 };
 
 /// Force and rolling torque on i from one contact; j receives the opposite.
@@ -203,11 +204,12 @@ AUGER_DEM_ALWAYS_INLINE inline bool evaluate_contact(const PairModel& model, con
     history.touching = 1;
     // x = √a on the stable branch, warm-started from the last step's radius (jkr_contact_radius_nothrow
     // without its argument checks: the model was validated when it was built).
-    const double x = jkr_sqrt_contact_radius(k.overlap_m, k.r_eff_m, model.jkr_c,
+    const double inverse_r = k.inverse_r_eff_per_m > 0.0 ? k.inverse_r_eff_per_m : 1.0 / k.r_eff_m;
+    const double x = jkr_sqrt_contact_radius(k.overlap_m, k.r_eff_m, inverse_r, model.jkr_c,
                                              model.jkr_turn_coefficient * cbrt_r, history.contact_radius_m);
     a = x * x;
     history.contact_radius_m = a;
-    repulsive = jkr_repulsive_force_from_radius(a, k.r_eff_m, model.e_eff_pa);
+    repulsive = 4.0 / 3.0 * model.e_eff_pa * a * a * a * inverse_r;  // 4E*a³/(3R*)
     elastic = repulsive - model.jkr_adhesion_coefficient * a * x;  // JKR: 4E*a³/(3R*) − 4√(πγE*)a^{3/2}
   } else {
     if (k.overlap_m <= 0.0) {
@@ -238,10 +240,7 @@ AUGER_DEM_ALWAYS_INLINE inline bool evaluate_contact(const PairModel& model, con
   if (model.choice.tangential == TangentialLaw::mindlin) {
     // Rotate the stored spring into the current tangent plane, keeping its length (frame-indifferent update).
     Vec3& xi = history.tangential_spring_m;
-    const double old_length2 = norm2(xi);
-    xi -= n * dot(n, xi);
-    const double new_length2 = norm2(xi);
-    if (new_length2 > 0.0) xi *= std::sqrt(old_length2 / new_length2);
+    rotate_onto_tangent_plane(xi, n);
     const Vec3 v_t = k.velocity_m_s - n * v_n;
     xi += v_t * dt_s;
     const double s_t = tangential_stiffness_from_radius(a, model.g_eff_pa);
@@ -258,17 +257,10 @@ AUGER_DEM_ALWAYS_INLINE inline bool evaluate_contact(const PairModel& model, con
     // Rotate the stored loads into the current tangent plane (lengths kept), then one Mindlin–Deresiewicz
     // increment with the friction-capping normal force as N (contact_laws.hpp).
     Vec3& load = history.tangential_spring_m;
-    const auto to_plane = [&n](Vec3& v) {
-      const double old_length2 = norm2(v);
-      if (old_length2 == 0.0) return;
-      v -= n * dot(n, v);
-      const double new_length2 = norm2(v);
-      if (new_length2 > 0.0) v *= std::sqrt(old_length2 / new_length2);
-    };
-    to_plane(load);
+    rotate_onto_tangent_plane(load, n);
     if (history.tangential_stage != 0) {
-      to_plane(history.turning_load_n);
-      to_plane(history.second_turning_load_n);
+      rotate_onto_tangent_plane(history.turning_load_n, n);
+      rotate_onto_tangent_plane(history.second_turning_load_n, n);
     }
     const Vec3 v_t = k.velocity_m_s - n * v_n;
     const double limit = model.friction * cap_normal;
@@ -299,10 +291,7 @@ AUGER_DEM_ALWAYS_INLINE inline bool evaluate_contact(const PairModel& model, con
       // Model C / EPSD (Ai et al. 2011 eqs. 13–19): spring k_r = 2.25 S_n μ_r² R*², capped at μ_r R*|F_n|,
       // viscous part η_r·2√(I_r k_r) while the spring is below the cap.
       Vec3& m_k = history.rolling_spring_torque_nm;
-      const double old_length2 = norm2(m_k);
-      m_k -= n * dot(n, m_k);
-      const double new_length2 = norm2(m_k);
-      if (new_length2 > 0.0) m_k *= std::sqrt(old_length2 / new_length2);
+      rotate_onto_tangent_plane(m_k, n);
       const double k_r = rolling_stiffness(normal_stiffness_from_radius(a, model.e_eff_pa), model.rolling_friction, k.r_eff_m);
       m_k -= omega_roll * (k_r * dt_s);
       const double m_length2 = norm2(m_k);
