@@ -571,7 +571,8 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       }
       const double lever_i = radius[i] - 0.5 * kin.overlap_m;
       const double lever_j = radius[j] - 0.5 * kin.overlap_m;
-      kin.velocity_m_s = (v[i] + cross(w[i], kin.normal * -lever_i)) - (v[j] + cross(w[j], kin.normal * lever_j));
+      // (v_i + ω_i × (−l_i n)) − (v_j + ω_j × (l_j n)) = (v_i − v_j) − (l_i ω_i + l_j ω_j) × n: one cross product.
+    kin.velocity_m_s = (v[i] - v[j]) - cross(w[i] * lever_i + w[j] * lever_j, kin.normal);
       if constexpr (Rolling) {
         kin.angular_velocity_rad_s = w[i] - w[j];
         if (need_rolling_inertia) {
