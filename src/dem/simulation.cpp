@@ -208,17 +208,6 @@ void Simulation::prepare() {
 }
 
 void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_order) {
-  // Save the stored histories keyed by the id pair, oriented as seen from the lower id.
-  std::vector<std::pair<std::uint64_t, ContactHistory>> saved;
-  saved.swap(pending_histories_);  // histories read from a checkpoint, if any
-  for (std::size_t k = 0; k < pair_history_.size() && k < list_.pair_count(); ++k) {
-    const ContactHistory& h = pair_history_[k];
-    if (is_default(h)) continue;
-    const std::uint32_t a = particles_.id[list_.first()[k]], b = particles_.id[list_.second()[k]];
-    saved.emplace_back(pair_key(a, b), a < b ? h : flipped(h));
-  }
-  std::sort(saved.begin(), saved.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-
   for (auto& p : particles_.position_m) p = settings_.box.wrap(p);
   std::vector<std::size_t> kept;
   bool compact = false;
@@ -239,7 +228,35 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
     }
     compact = kept.size() < particles_.size();
   }
-  if (sort || explicit_order != nullptr || compact) {
+  const bool permute = sort || explicit_order != nullptr || compact;
+  const bool have_previous = pair_history_.size() == list_.pair_count() && list_.pair_count() > 0;
+  // Carry the contact histories over to the new list. When every particle keeps its storage index (no sort,
+  // no reorder, no removal, no histories pending from a checkpoint: most rebuilds), a pair (i, j), i < j, of the
+  // new list is looked up among the previous pairs of i; otherwise by the pair of persistent ids, the histories
+  // saved oriented as seen from the lower id, sorted by key.
+  const bool by_index = !permute && pending_histories_.empty();
+  std::vector<std::pair<std::uint64_t, ContactHistory>> saved;
+  if (by_index) {
+    if (have_previous) {
+      previous_first_ = list_.first();
+      previous_second_ = list_.second();
+      previous_history_.swap(pair_history_);
+    } else {
+      previous_first_.clear();
+      previous_second_.clear();
+      previous_history_.clear();
+    }
+  } else {
+    saved.swap(pending_histories_);  // histories read from a checkpoint, if any
+    for (std::size_t k = 0; have_previous && k < pair_history_.size(); ++k) {
+      const ContactHistory& h = pair_history_[k];
+      if (is_default(h)) continue;
+      const std::uint32_t a = particles_.id[list_.first()[k]], b = particles_.id[list_.second()[k]];
+      saved.emplace_back(pair_key(a, b), a < b ? h : flipped(h));
+    }
+    std::sort(saved.begin(), saved.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+  }
+  if (permute) {
     std::vector<std::size_t> order;
     if (explicit_order != nullptr) {
       order = *explicit_order;
@@ -265,14 +282,47 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
   list_.build(particles_.position_m, particles_.radius_m, settings_.box, particle_range_m_, settings_.skin_m,
                 settings_.parallel_threshold);
   const std::size_t pairs = list_.pair_count();
-  pair_history_.assign(pairs, ContactHistory{});
-  if (!saved.empty()) {
-    for (std::size_t k = 0; k < pairs; ++k) {
-      const std::uint32_t a = particles_.id[list_.first()[k]], b = particles_.id[list_.second()[k]];
+  // Every entry is written below (carried over or default), in parallel: no serial clearing pass first.
+  pair_history_.resize(pairs);
+  const std::uint32_t* first = list_.first().data();
+  const std::uint32_t* second = list_.second().data();
+  ContactHistory* history = pair_history_.data();
+  const auto loop_count = static_cast<std::ptrdiff_t>(pairs);
+  const bool parallel = particles_.size() >= settings_.parallel_threshold;
+  if (by_index && !previous_first_.empty()) {
+    // CSR index of the previous list by first particle (it was sorted by first).
+    const std::size_t n = particles_.size();
+    previous_start_.assign(n + 1, 0);
+    for (std::uint32_t i : previous_first_) ++previous_start_[i + 1];
+    for (std::size_t i = 0; i < n; ++i) previous_start_[i + 1] += previous_start_[i];
+    const std::uint32_t* start = previous_start_.data();
+    const std::uint32_t* old_second = previous_second_.data();
+    const ContactHistory* old_history = previous_history_.data();
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::ptrdiff_t kk = 0; kk < loop_count; ++kk) {
+      const auto k = static_cast<std::size_t>(kk);
+      const std::uint32_t i = first[k], j = second[k];
+      ContactHistory carried{};
+      for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+        if (old_second[q] == j) {
+          carried = old_history[q];
+          break;
+        }
+      }
+      history[k] = carried;
+    }
+  } else if (saved.empty()) {
+    std::fill(pair_history_.begin(), pair_history_.end(), ContactHistory{});
+  } else {
+    const std::uint32_t* id = particles_.id.data();
+#pragma omp parallel for schedule(static) if (parallel)
+    for (std::ptrdiff_t kk = 0; kk < loop_count; ++kk) {
+      const auto k = static_cast<std::size_t>(kk);
+      const std::uint32_t a = id[first[k]], b = id[second[k]];
       const std::uint64_t key = pair_key(a, b);
       auto it = std::lower_bound(saved.begin(), saved.end(), key,
                                  [](const auto& x, std::uint64_t v) { return x.first < v; });
-      if (it != saved.end() && it->first == key) pair_history_[k] = a < b ? it->second : flipped(it->second);
+      history[k] = it != saved.end() && it->first == key ? (a < b ? it->second : flipped(it->second)) : ContactHistory{};
     }
   }
   pair_output_.resize(pairs);     // valid where pair_active_ says so
@@ -615,15 +665,17 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     std::vector<WallContact>& buffer = thread_wall_buffers_[thread];
     std::vector<WallLoad>& local_loads = thread_wall_loads_[thread];
     std::fill(local_loads.begin(), local_loads.end(), WallLoad{});
-    // Phase 1: the cross pairs of this thread's blocks (a team smaller than the block count takes several).
+    // Phase 1: the cross pairs of all blocks, split evenly over the team (the last block has none of its own:
+    // split by block, its thread would wait at the barrier while the others evaluate theirs). Each pair's
+    // result goes to its own record, so who evaluates it does not change any sum.
     if (block_count > 1) {
-      for (std::size_t b = thread; b < block_count; b += team) {
-        for (std::size_t c = blocks.cross_start[b]; c < blocks.cross_start[b + 1]; ++c) {
-          const std::size_t k = blocks.cross[c];
-          const bool touching = evaluate_pair(k, first[k], second[k], output[k], memo_r_eff, memo_cbrt_r_eff);
-          active_of[k] = touching ? 1 : 0;
-          pair_active += touching ? 1U : 0U;
-        }
+      const std::size_t cross_total = blocks.cross_start[block_count];
+      const std::size_t cross_begin = cross_total * thread / team, cross_end = cross_total * (thread + 1) / team;
+      for (std::size_t c = cross_begin; c < cross_end; ++c) {
+        const std::size_t k = blocks.cross[c];
+        const bool touching = evaluate_pair(k, first[k], second[k], output[k], memo_r_eff, memo_cbrt_r_eff);
+        active_of[k] = touching ? 1 : 0;
+        pair_active += touching ? 1U : 0U;
       }
 #pragma omp barrier
     }

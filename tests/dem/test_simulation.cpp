@@ -281,6 +281,56 @@ TEST(History, SurvivesRebuildAndReordering) {
   }
 }
 
+TEST(History, CarriedOverByIndexAtRebuildsThatKeepTheStorageOrder) {
+  // A list rebuild without sorting keeps every storage index, and the histories are then carried over by
+  // index (the previous pairs of the first particle) instead of by id pair. Three cohesive spheres in a row,
+  // two contacts sheared in opposite directions and one listed pair apart: run B rebuilds every 7 steps, run A
+  // only when the skin requires it. The states must be equal to the last bit (a lost or misplaced spring would
+  // differ at O(1)).
+  auto make = [](bool rebuild_often) {
+    SimulationSettings s;
+    s.box = Box{{-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01}, {false, false, false}};
+    s.gravity_m_s2 = {0, 0, 0};
+    s.model.normal = NormalLaw::jkr;
+    s.sort_every_rebuilds = 0;  // no periodic sorted rebuild: both runs keep the initial storage order
+    auto sim = std::make_unique<Simulation>(s);
+    const int m = sim->add_material(glass);
+    InteractionProperties props;
+    props.friction = 0.8;
+    props.surface_energy_j_m2 = 0.5;
+    sim->set_interaction(m, m, props);
+    const double a0 = jkr_zero_load_radius(0.5 * radius, effective_youngs_modulus(1e8, 0.3, 1e8, 0.3), 0.5);
+    const double d0 = a0 * a0 / (3.0 * 0.5 * radius);  // zero-load overlap
+    sim->add_particle({-2.0 * radius + d0, 0, 0}, {0, 1e-3, 0}, radius, m, {0, 0, 3.0});
+    sim->add_particle({0, 0, 0}, {0, -1e-3, 0}, radius, m);
+    sim->add_particle({2.0 * radius - d0, 0, 0}, {0, 0, 1e-3}, radius, m, {2.0, 0, 0});
+    sim->initialize();
+    for (int i = 0; i < 800; ++i) {
+      if (rebuild_often && i % 7 == 3) sim->request_rebuild(false);
+      sim->step();
+    }
+    return sim;
+  };
+  const auto a = make(false);
+  const auto b = make(true);
+  const ContactHistory* h01 = b->pair_history(0, 1);
+  const ContactHistory* h12 = b->pair_history(1, 2);
+  ASSERT_NE(h01, nullptr);
+  ASSERT_NE(h12, nullptr);
+  EXPECT_GT(norm(h01->tangential_spring_m), 0.0);
+  EXPECT_GT(norm(h12->tangential_spring_m), 0.0);
+  EXPECT_GT(b->neighbor_rebuilds(), a->neighbor_rebuilds() + 100);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(a->particles().id[i], b->particles().id[i]);
+    for (int axis = 0; axis < 3; ++axis) {
+      EXPECT_EQ(a->particles().position_m[i][axis], b->particles().position_m[i][axis]) << "particle " << i;
+      EXPECT_EQ(a->particles().velocity_m_s[i][axis], b->particles().velocity_m_s[i][axis]) << "particle " << i;
+      EXPECT_EQ(a->particles().angular_velocity_rad_s[i][axis], b->particles().angular_velocity_rad_s[i][axis])
+          << "particle " << i;
+    }
+  }
+}
+
 TEST(History, MindlinDeresiewiczTurningPointsSurviveReordering) {
   // As above with the mindlin_deresiewicz slot and a shear reversal, so the history holds a turning point T*
   // and the unloading branch when the storage order is reversed (the pair's roles swap: T, T*, T** must change

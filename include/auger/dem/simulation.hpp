@@ -188,6 +188,10 @@ class Simulation {
   std::vector<std::uint32_t> wall_slot_key_;
   std::vector<ContactHistory> wall_slot_history_;
   std::vector<std::pair<std::uint64_t, ContactHistory>> pending_histories_;  // from a checkpoint
+  // The previous list and its histories during a rebuild that keeps every storage index (scratch kept between
+  // rebuilds so that its memory is reused).
+  std::vector<std::uint32_t> previous_first_, previous_second_, previous_start_;
+  std::vector<ContactHistory> previous_history_;
   std::vector<std::vector<WallContact>> thread_wall_buffers_;  // per-thread scratch of the force loop
   std::vector<std::vector<WallLoad>> thread_wall_loads_;
   /// Near-wall mask, rebuilt with the list: walls that cannot move (static_wall_, the first 32) are searched
