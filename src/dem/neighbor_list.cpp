@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 
 #include "auger/core/error.hpp"
 
@@ -50,7 +51,8 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
     if (!(s >= 0.0)) return 0;  // also NaN
     return static_cast<int>(std::min(std::floor(s), static_cast<double>(cells[axis] - 1)));
   };
-  std::vector<std::uint32_t> cell_of(n);
+  std::vector<std::uint32_t>& cell_of = cell_of_;
+  cell_of.resize(n);
   cell_start_.assign(cell_count + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& p = positions[i];
@@ -62,7 +64,8 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
   for (std::size_t c = 0; c < cell_count; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_particles_.resize(n);
   {
-    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    std::vector<std::uint32_t>& fill = cell_fill_;
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
   }
   cell_order_.assign(cell_particles_.begin(), cell_particles_.end());
@@ -81,8 +84,14 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
 #else
   const int threads = 1;
 #endif
-  std::vector<std::vector<std::uint32_t>> thread_first(static_cast<std::size_t>(threads));
-  std::vector<std::vector<std::uint32_t>> thread_second(static_cast<std::size_t>(threads));
+  std::vector<std::vector<std::uint32_t>>& thread_first = thread_first_;
+  std::vector<std::vector<std::uint32_t>>& thread_second = thread_second_;
+  thread_first.resize(static_cast<std::size_t>(threads));
+  thread_second.resize(static_cast<std::size_t>(threads));
+  for (std::size_t t = 0; t < static_cast<std::size_t>(threads); ++t) {
+    thread_first[t].clear();  // capacity kept from the last build (also for a thread the runtime does not start)
+    thread_second[t].clear();
+  }
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
 #ifdef _OPENMP
@@ -90,8 +99,10 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
 #else
     const std::size_t thread = 0;
 #endif
-    std::vector<std::uint32_t>& local_first = thread_first[thread];
-    std::vector<std::uint32_t>& local_second = thread_second[thread];
+    // The thread fills vectors of its own (moved in and out), so that the vector headers it updates on every
+    // push_back are not in a cache line shared with the other threads' headers (false sharing).
+    std::vector<std::uint32_t> local_first = std::move(thread_first[thread]);
+    std::vector<std::uint32_t> local_second = std::move(thread_second[thread]);
 #pragma omp for schedule(static)
     for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
       const std::size_t i = static_cast<std::size_t>(ii);
@@ -130,12 +141,14 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
         }
       }
     }
+    thread_first[thread] = std::move(local_first);
+    thread_second[thread] = std::move(local_second);
   }
   std::size_t total = 0;
-  for (const auto& f : thread_first) total += f.size();
+  for (std::size_t t = 0; t < static_cast<std::size_t>(threads); ++t) total += thread_first[t].size();
   first_.reserve(total);
   second_.reserve(total);
-  for (std::size_t t = 0; t < thread_first.size(); ++t) {
+  for (std::size_t t = 0; t < static_cast<std::size_t>(threads); ++t) {
     first_.insert(first_.end(), thread_first[t].begin(), thread_first[t].end());
     second_.insert(second_.end(), thread_second[t].begin(), thread_second[t].end());
   }

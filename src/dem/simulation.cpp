@@ -24,6 +24,15 @@ namespace {
 
 // The history helpers live beside ContactHistory (contact_model.hpp) so every field is covered in one place.
 inline bool is_default(const ContactHistory& h) { return history_is_empty(h); }
+
+// Resizes a per-pair array, growing its capacity with 1/8 headroom: the pair count changes a little from one
+// rebuild to the next, and an exact-fit reallocation each time would copy the array and fault in fresh pages
+// (the 40 MB history array of a 100k bed is above glibc's mmap threshold: ~90 ms per rebuild, measured).
+template <class T>
+void resize_keeping_memory(std::vector<T>& array, std::size_t size) {
+  if (array.capacity() < size) array.reserve(size + size / 8);
+  array.resize(size);
+}
 inline ContactHistory flipped(const ContactHistory& h) { return reversed_orientation(h); }
 
 std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
@@ -283,7 +292,7 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
                 settings_.parallel_threshold);
   const std::size_t pairs = list_.pair_count();
   // Every entry is written below (carried over or default), in parallel: no serial clearing pass first.
-  pair_history_.resize(pairs);
+  resize_keeping_memory(pair_history_, pairs);
   const std::uint32_t* first = list_.first().data();
   const std::uint32_t* second = list_.second().data();
   ContactHistory* history = pair_history_.data();
@@ -325,8 +334,9 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
       history[k] = it != saved.end() && it->first == key ? (a < b ? it->second : flipped(it->second)) : ContactHistory{};
     }
   }
-  pair_output_.resize(pairs);     // valid where pair_active_ says so
-  pair_active_.assign(pairs, 0);
+  resize_keeping_memory(pair_output_, pairs);  // valid where pair_active_ says so
+  resize_keeping_memory(pair_active_, pairs);
+  std::fill(pair_active_.begin(), pair_active_.end(), static_cast<unsigned char>(0));
   ++list_version_;
   build_wall_masks();
   ++rebuilds_;
@@ -459,13 +469,17 @@ void Simulation::build_force_blocks(std::size_t blocks) {
   b.blocks = blocks;
   b.list_version = list_version_;
   b.particles = n;
-  // Balance an estimated cost: a pair costs 2, a particle 1 (gravity, kick), a near-wall particle 2 more.
+  // Balance an estimated cost: a listed pair costs 1 (distance test), one that carries a history (it touched
+  // at the last evaluation: it will most likely be evaluated in full) 4, a particle 1 (gravity, kick), a
+  // near-wall particle 2 more. (Pairs alone: in the settled 100k bed the block of the upper half had 12 % more
+  // touching pairs, and its thread 4 % more work.)
+  const bool weigh_by_history = pair_history_.size() == pairs;
   std::vector<double> cost(n + 1, 0.0);
   {
     std::size_t k = 0, near = 0;
     for (std::size_t i = 0; i < n; ++i) {
       double c = 1.0;
-      while (k < pairs && first[k] == i) { c += 2.0; ++k; }
+      for (; k < pairs && first[k] == i; ++k) c += weigh_by_history && !is_default(pair_history_[k]) ? 4.0 : 1.0;
       if (near < near_wall_particles_.size() && near_wall_particles_[near] == i) { c += 2.0; ++near; }
       cost[i + 1] = cost[i] + c;
     }

@@ -1,6 +1,7 @@
 // Neighbour list against brute force on random configurations, open and periodic boxes.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <set>
 #include <utility>
@@ -111,4 +112,56 @@ TEST(NeighborList, ThreadedBuildGivesTheSerialListInOrder) {
   EXPECT_EQ(serial.first(), threaded.first());
   EXPECT_EQ(serial.second(), threaded.second());
   EXPECT_GT(serial.pair_count(), 1000u);
+}
+
+TEST(Box, MinimumImageIsTheNearestIntegerShiftExactly) {
+  // minimum_image skips the rounding for |d| <= L/2; the result must be that of d - L·nearbyint(d/L) for every
+  // separation, the boundary ±L/2 and multiples of L included (unwrapped positions give |d| > L). Exact equality
+  // (==: the formula turns −0 into +0, the shortcut keeps −0; both are the same separation).
+  Box box{{-0.5, 0, 0}, {0.7, 2.5, 3}, {true, true, false}};
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  std::vector<double> separations{0.0, -0.0, 0.6, -0.6, 1.25, -1.25, 1.2, -1.2, 2.4, 3.6, std::nextafter(0.6, 1.0),
+                                  std::nextafter(-0.6, -1.0)};
+  for (int s = 0; s < 20000; ++s) separations.push_back(u(rng));
+  const double lx = box.hi.x - box.lo.x, ly = box.hi.y - box.lo.y;
+  for (double s : separations) {
+    const Vec3 d = box.minimum_image({s, s, s});
+    const double ex = s - lx * std::nearbyint(s / lx), ey = s - ly * std::nearbyint(s / ly);
+    EXPECT_TRUE(d.x == ex) << "d = " << s << ": " << d.x << " against " << ex;
+    EXPECT_TRUE(d.y == ey) << "d = " << s << ": " << d.y << " against " << ey;
+    EXPECT_TRUE(d.z == s) << "d = " << s << ": " << d.z;  // not periodic
+  }
+}
+
+TEST(NeighborList, ReusedListEqualsAFreshOneAfterThreadedSerialAndSmallerBuilds) {
+  // build() keeps its scratch (cells, the pairs of each thread) from build to build: nothing of an earlier
+  // build, threaded or larger, may leak into a later one.
+  std::mt19937_64 rng(17);
+  Box box{{0, 0, 0}, {0.03, 0.02, 0.02}, {true, false, true}};
+  std::uniform_real_distribution<double> ux(0.0, 0.03), uy(0.0, 0.02), ur(0.5e-3, 1e-3);
+  auto random_set = [&](std::size_t n) {
+    std::pair<std::vector<Vec3>, std::vector<double>> set;
+    for (std::size_t i = 0; i < n; ++i) {
+      set.first.push_back({ux(rng), uy(rng), uy(rng)});
+      set.second.push_back(ur(rng));
+    }
+    return set;
+  };
+  const auto large = random_set(3000), small = random_set(800), other = random_set(3000);
+  NeighborList reused;
+  auto expect_fresh = [&](const std::pair<std::vector<Vec3>, std::vector<double>>& set, std::size_t threshold,
+                          const char* what) {
+    reused.build(set.first, set.second, box, 0.1e-3, 0.3e-3, threshold);
+    NeighborList fresh;
+    fresh.build(set.first, set.second, box, 0.1e-3, 0.3e-3);
+    EXPECT_EQ(reused.first(), fresh.first()) << what;
+    EXPECT_EQ(reused.second(), fresh.second()) << what;
+    EXPECT_EQ(reused.cell_order(), fresh.cell_order()) << what;
+    EXPECT_GT(fresh.pair_count(), set.first.size() / 4) << what;
+  };
+  expect_fresh(large, 0, "threaded build of 3000");
+  expect_fresh(small, static_cast<std::size_t>(-1), "serial build of 800 after it");
+  expect_fresh(other, 0, "threaded build of another 3000");
+  expect_fresh(small, 0, "threaded build of 800 after it");
 }

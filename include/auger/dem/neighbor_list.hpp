@@ -23,6 +23,9 @@ struct Box {
     for (int axis = 0; axis < 3; ++axis) {
       if (!periodic[axis]) continue;
       const double l = hi[axis] - lo[axis];
+      // |d| <= l/2 is already the minimum image (nearbyint of |d/l| <= 1/2 is 0): the common case skips the
+      // division and the rounding call.
+      if (std::abs(d[axis]) <= 0.5 * l) continue;
       d[axis] -= l * std::nearbyint(d[axis] / l);
     }
     return d;
@@ -66,6 +69,10 @@ class NeighborList {
   std::vector<std::size_t> cell_order_;
   std::vector<Vec3> reference_positions_;
   std::vector<std::uint32_t> cell_start_, cell_particles_;
+  // Scratch of build(), kept so that their memory is reused from build to build (no allocation, no page faults
+  // on a list of the same size): cell of each particle, fill pointers, the pairs found by each thread.
+  std::vector<std::uint32_t> cell_of_, cell_fill_;
+  std::vector<std::vector<std::uint32_t>> thread_first_, thread_second_;
   double skin_ = 0.0;
 };
 
