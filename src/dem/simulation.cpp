@@ -471,26 +471,35 @@ void Simulation::build_force_blocks(std::size_t blocks) {
   b.particles = n;
   // Balance an estimated cost: a listed pair costs 1 (distance test), one that carries a history (it touched
   // at the last evaluation: it will most likely be evaluated in full) 4, a particle 1 (gravity, kick), a
-  // near-wall particle 2 more. (Pairs alone: in the settled 100k bed the block of the upper half had 12 % more
-  // touching pairs, and its thread 4 % more work.)
+  // near-wall particle 2 more. Cross pairs (the other particle in a later block) are left out: phase 1 splits
+  // them evenly over the team. Two passes: the cross pairs are those of the first split. (Counting every listed
+  // pair alike, in the settled 100k bed one block had 11 % more touching pairs of its own, and its thread 7 %
+  // more time in the force pass.)
   const bool weigh_by_history = pair_history_.size() == pairs;
   std::vector<double> cost(n + 1, 0.0);
-  {
-    std::size_t k = 0, near = 0;
+  b.particle_start.assign(blocks + 1, n);
+  b.particle_start[0] = 0;
+  for (int pass = 0; pass < (blocks > 1 ? 2 : 1); ++pass) {
+    std::size_t k = 0, near = 0, block = 0;
     for (std::size_t i = 0; i < n; ++i) {
+      while (block + 1 < blocks && i >= b.particle_start[block + 1]) ++block;
+      const std::size_t block_end = pass == 0 ? n : b.particle_start[block + 1];
       double c = 1.0;
-      for (; k < pairs && first[k] == i; ++k) c += weigh_by_history && !is_default(pair_history_[k]) ? 4.0 : 1.0;
+      for (; k < pairs && first[k] == i; ++k) {
+        if (second[k] >= block_end) continue;  // cross pair (second pass)
+        c += weigh_by_history && !is_default(pair_history_[k]) ? 4.0 : 1.0;
+      }
       if (near < near_wall_particles_.size() && near_wall_particles_[near] == i) { c += 2.0; ++near; }
       cost[i + 1] = cost[i] + c;
     }
-  }
-  b.particle_start.assign(blocks + 1, n);
-  b.particle_start[0] = 0;
-  for (std::size_t t = 1; t < blocks; ++t) {
-    const double target = cost[n] * static_cast<double>(t) / static_cast<double>(blocks);
-    const auto it = std::lower_bound(cost.begin(), cost.end(), target);
-    b.particle_start[t] = std::max(b.particle_start[t - 1],
-                                   std::min(n, static_cast<std::size_t>(it - cost.begin())));
+    std::vector<std::size_t> start(blocks + 1, n);
+    start[0] = 0;
+    for (std::size_t t = 1; t < blocks; ++t) {
+      const double target = cost[n] * static_cast<double>(t) / static_cast<double>(blocks);
+      const auto it = std::lower_bound(cost.begin(), cost.end(), target);
+      start[t] = std::max(start[t - 1], std::min(n, static_cast<std::size_t>(it - cost.begin())));
+    }
+    b.particle_start.swap(start);
   }
   b.pair_start.assign(blocks + 1, pairs);
   b.near_wall_start.assign(blocks + 1, near_wall_particles_.size());
