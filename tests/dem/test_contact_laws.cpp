@@ -53,6 +53,19 @@ TEST(Jkr, ForceAtTouchIsEightNinthsOfPullOff) {
               1e-10 * jkr_pull_off_force(r_eff, gamma_flour));
 }
 
+TEST(Jkr, RepulsivePartIsTheHertzForceAtTheSameContactRadius) {
+  // 4E*a³/(3R*) is the Hertz force at the overlap a²/R* that gives the same contact radius; the rest of the JKR
+  // force is the adhesive term 4√(πγE*)a^{3/2}. Tolerance: a few ulp of the product of four factors.
+  for (double a : {1e-6, 3e-5, 1e-4, 4e-4}) {
+    const double repulsive = jkr_repulsive_force_from_radius(a, 1.0 / r_eff, e_eff);
+    const double hertz = hertz_force(a * a / r_eff, r_eff, e_eff);
+    EXPECT_NEAR(repulsive, hertz, 1e-14 * hertz) << "a = " << a;
+    const double adhesive = 4.0 * std::sqrt(pi * gamma_flour * e_eff) * a * std::sqrt(a);
+    const double jkr = jkr_force_from_radius(a, r_eff, e_eff, gamma_flour);
+    EXPECT_NEAR(repulsive - adhesive, jkr, 1e-13 * std::max(std::abs(jkr), adhesive)) << "a = " << a;
+  }
+}
+
 TEST(Jkr, ZeroLoadRadius) {
   const double w = 2.0 * gamma_flour;
   const double a0 = std::cbrt(9.0 * pi * w * r_eff * r_eff / (2.0 * e_eff));

@@ -223,25 +223,44 @@ TEST(Integrator, VelocityVerletIsSecondOrder) {
   EXPECT_NEAR(order23, 2.0, 0.15);
 }
 
+namespace {
+
+// The History tests' set-up: a zero-gravity JKR simulation in a closed 2 cm box with one glass material
+// (friction 0.8, γ = 0.5 J/m², the given rolling friction), `adjust` applied to its settings first, and the
+// zero-load overlap of two spheres of `radius`.
+struct CohesiveGlassRun {
+  std::unique_ptr<Simulation> sim;
+  int material = 0;
+  double zero_load_overlap_m = 0.0;
+};
+template <class Adjust>
+CohesiveGlassRun cohesive_glass_run(Adjust adjust, double rolling_friction = 0.0) {
+  SimulationSettings s;
+  s.box = Box{{-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01}, {false, false, false}};
+  s.gravity_m_s2 = {0, 0, 0};
+  s.model.normal = NormalLaw::jkr;
+  adjust(s);
+  CohesiveGlassRun run;
+  run.sim = std::make_unique<Simulation>(s);
+  run.material = run.sim->add_material(glass);
+  InteractionProperties props;
+  props.friction = 0.8;
+  props.surface_energy_j_m2 = 0.5;
+  props.rolling_friction = rolling_friction;
+  run.sim->set_interaction(run.material, run.material, props);
+  const double a0 = jkr_zero_load_radius(0.5 * radius, effective_youngs_modulus(1e8, 0.3, 1e8, 0.3), 0.5);
+  run.zero_load_overlap_m = a0 * a0 / (3.0 * 0.5 * radius);
+  return run;
+}
+
+}  // namespace
+
 TEST(History, SurvivesRebuildAndReordering) {
   // Two cohesive spheres stuck together, sheared tangentially: the tangential spring carries the motion.
   // Run A plainly; run B with a storage reversal (which swaps the pair's first/second roles) and a sorted
   // rebuild halfway. Both must agree to round-off; dropping or mis-orienting the history would differ at O(1).
   auto make = [](bool perturb) {
-    SimulationSettings s;
-    s.box = Box{{-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01}, {false, false, false}};
-    s.gravity_m_s2 = {0, 0, 0};
-    s.model.normal = NormalLaw::jkr;
-    s.model.rolling = RollingLaw::epsd;
-    auto sim = std::make_unique<Simulation>(s);
-    const int m = sim->add_material(glass);
-    InteractionProperties props;
-    props.friction = 0.8;
-    props.surface_energy_j_m2 = 0.5;
-    props.rolling_friction = 0.2;
-    sim->set_interaction(m, m, props);
-    const double a0 = jkr_zero_load_radius(0.5 * radius, effective_youngs_modulus(1e8, 0.3, 1e8, 0.3), 0.5);
-    const double d0 = a0 * a0 / (3.0 * 0.5 * radius);  // zero-load overlap
+    auto [sim, m, d0] = cohesive_glass_run([](SimulationSettings& s) { s.model.rolling = RollingLaw::epsd; }, 0.2);
     sim->add_particle({-radius + 0.5 * d0, 0, 0}, {0, 1e-3, 0}, radius, m, {0, 0, 3.0});
     sim->add_particle({radius - 0.5 * d0, 0, 0}, {0, -1e-3, 0}, radius, m);
     sim->initialize();
@@ -256,7 +275,7 @@ TEST(History, SurvivesRebuildAndReordering) {
       sim->request_rebuild(true);
     }
     for (int i = 0; i < 400; ++i) sim->step();
-    return sim;
+    return std::move(sim);  // a structured binding is not moved implicitly
   };
   const auto a = make(false);
   const auto b = make(true);
@@ -288,19 +307,8 @@ TEST(History, CarriedOverByIndexAtRebuildsThatKeepTheStorageOrder) {
   // only when the skin requires it. The states must be equal to the last bit (a lost or misplaced spring would
   // differ at O(1)).
   auto make = [](bool rebuild_often) {
-    SimulationSettings s;
-    s.box = Box{{-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01}, {false, false, false}};
-    s.gravity_m_s2 = {0, 0, 0};
-    s.model.normal = NormalLaw::jkr;
-    s.sort_every_rebuilds = 0;  // no periodic sorted rebuild: both runs keep the initial storage order
-    auto sim = std::make_unique<Simulation>(s);
-    const int m = sim->add_material(glass);
-    InteractionProperties props;
-    props.friction = 0.8;
-    props.surface_energy_j_m2 = 0.5;
-    sim->set_interaction(m, m, props);
-    const double a0 = jkr_zero_load_radius(0.5 * radius, effective_youngs_modulus(1e8, 0.3, 1e8, 0.3), 0.5);
-    const double d0 = a0 * a0 / (3.0 * 0.5 * radius);  // zero-load overlap
+    // No periodic sorted rebuild: both runs keep the initial storage order.
+    auto [sim, m, d0] = cohesive_glass_run([](SimulationSettings& s) { s.sort_every_rebuilds = 0; });
     sim->add_particle({-2.0 * radius + d0, 0, 0}, {0, 1e-3, 0}, radius, m, {0, 0, 3.0});
     sim->add_particle({0, 0, 0}, {0, -1e-3, 0}, radius, m);
     sim->add_particle({2.0 * radius - d0, 0, 0}, {0, 0, 1e-3}, radius, m, {2.0, 0, 0});
@@ -309,7 +317,7 @@ TEST(History, CarriedOverByIndexAtRebuildsThatKeepTheStorageOrder) {
       if (rebuild_often && i % 7 == 3) sim->request_rebuild(false);
       sim->step();
     }
-    return sim;
+    return std::move(sim);  // a structured binding is not moved implicitly
   };
   const auto a = make(false);
   const auto b = make(true);
@@ -337,19 +345,8 @@ TEST(History, MindlinDeresiewiczTurningPointsSurviveReordering) {
   // sign together). Run B must agree with run A to round-off; a lost or mis-oriented T* changes the branch's
   // stiffness at O(1).
   auto make = [](bool perturb) {
-    SimulationSettings s;
-    s.box = Box{{-0.01, -0.01, -0.01}, {0.01, 0.01, 0.01}, {false, false, false}};
-    s.gravity_m_s2 = {0, 0, 0};
-    s.model.normal = NormalLaw::jkr;
-    s.model.tangential = TangentialLaw::mindlin_deresiewicz;
-    auto sim = std::make_unique<Simulation>(s);
-    const int m = sim->add_material(glass);
-    InteractionProperties props;
-    props.friction = 0.8;
-    props.surface_energy_j_m2 = 0.5;
-    sim->set_interaction(m, m, props);
-    const double a0 = jkr_zero_load_radius(0.5 * radius, effective_youngs_modulus(1e8, 0.3, 1e8, 0.3), 0.5);
-    const double d0 = a0 * a0 / (3.0 * 0.5 * radius);  // zero-load overlap
+    auto [sim, m, d0] =
+        cohesive_glass_run([](SimulationSettings& s) { s.model.tangential = TangentialLaw::mindlin_deresiewicz; });
     sim->add_particle({-radius + 0.5 * d0, 0, 0}, {0, 1e-3, 0}, radius, m);
     sim->add_particle({radius - 0.5 * d0, 0, 0}, {0, -1e-3, 0}, radius, m);
     sim->initialize();
@@ -379,7 +376,7 @@ TEST(History, MindlinDeresiewiczTurningPointsSurviveReordering) {
       }
     }
     for (int i = 0; i < 400; ++i) sim->step();
-    return sim;
+    return std::move(sim);  // a structured binding is not moved implicitly
   };
   const auto a = make(false);
   const auto b = make(true);

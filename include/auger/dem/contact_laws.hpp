@@ -65,9 +65,10 @@ inline double jkr_force_from_radius(double a_m, double r_eff_m, double e_eff_pa,
   return 4.0 * e_eff_pa * a_m * a_m * a_m / (3.0 * r_eff_m) -
          4.0 * std::sqrt(std::numbers::pi * gamma_j_m2 * e_eff_pa) * a_m * std::sqrt(a_m);
 }
-/// Repulsive (Hertzian) part of the JKR force, 4E*a³/(3R*)  [N].
-inline double jkr_repulsive_force_from_radius(double a_m, double r_eff_m, double e_eff_pa) {
-  return 4.0 * e_eff_pa * a_m * a_m * a_m / (3.0 * r_eff_m);
+/// Repulsive (Hertzian) part of the JKR force, 4E*a³/(3R*)  [N], from 1/R* (the force loop has it from the
+/// division it shares with m*; no division here).
+inline double jkr_repulsive_force_from_radius(double a_m, double inverse_r_eff_per_m, double e_eff_pa) {
+  return 4.0 / 3.0 * e_eff_pa * a_m * a_m * a_m * inverse_r_eff_per_m;
 }
 /// Contact radius on the stable branch of δ(a) (a at or above the turning point) for overlap δ  [m].
 /// Safeguarded Newton on x = √a started above the root (δ(x) is convex in x, so the iterates decrease

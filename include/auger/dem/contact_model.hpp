@@ -209,7 +209,7 @@ AUGER_DEM_ALWAYS_INLINE inline bool evaluate_contact(const PairModel& model, con
                                              model.jkr_turn_coefficient * cbrt_r, history.contact_radius_m);
     a = x * x;
     history.contact_radius_m = a;
-    repulsive = 4.0 / 3.0 * model.e_eff_pa * a * a * a * inverse_r;  // 4E*a³/(3R*)
+    repulsive = jkr_repulsive_force_from_radius(a, inverse_r, model.e_eff_pa);  // 4E*a³/(3R*)
     elastic = repulsive - model.jkr_adhesion_coefficient * a * x;  // JKR: 4E*a³/(3R*) − 4√(πγE*)a^{3/2}
   } else {
     if (k.overlap_m <= 0.0) {
