@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "auger/core/error.hpp"
+#include "auger/dem/pair_batch.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -562,6 +563,13 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
   const std::size_t material_count = materials_.size();
   const bool single_model = material_count == 1;
   const bool need_rolling_inertia = Rolling && settings_.model.rolling == RollingLaw::epsd;
+  // One Hertz–Mindlin model for all pairs, no rolling: the own pairs of a block go through the batch kernel.
+  const bool batched = !Cohesive && !Rolling && single_model && detail::batch_covers(models[0]);
+  // Pairs inactive in the last pass have empty histories (see inactive_history_empty_version_): the pairs out of
+  // reach need no history check unless they had a force.
+  const bool inactive_histories_empty = inactive_history_empty_version_ == list_version_;
+  const detail::HertzMindlinConstants batch_constants =
+      batched ? detail::hertz_mindlin_constants(models[0], history_dt_s) : detail::HertzMindlinConstants{};
   const double dt = history_dt_s;  // spring increments v·dt (0 when re-evaluating the same instant)
   const double half = 0.5 * dt_;
   const double range = particle_range_m_;
@@ -685,6 +693,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       return true;
     };
     double memo_r_eff = -1.0, memo_cbrt_r_eff = 0.0;
+    detail::PairBatch batch;  // ~17 kB of this thread's stack, filled per run of pairs
     std::vector<WallContact>& buffer = thread_wall_buffers_[thread];
     std::vector<WallLoad>& local_loads = thread_wall_loads_[thread];
     std::fill(local_loads.begin(), local_loads.end(), WallLoad{});
@@ -716,7 +725,105 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
         force[j] -= output[k].force_n;
         torque[j] += output[k].torque_second_nm;
       }
-      for (std::size_t k = blocks.pair_start[b]; k < blocks.pair_start[b + 1]; ++k) {
+      if (batched) {
+        // Hertz–Mindlin: the block's pairs in runs of up to kLanes. Pass 1 finds the own pairs within the contact
+        // distance (the others lose their history), the kernel evaluates them several at once (pair_batch.cpp,
+        // the same bits as evaluate_pair), pass 2 stores and adds in pair order, so every sum adds the same
+        // terms in the same order as the scalar loop below.
+        constexpr std::size_t kLanes = detail::PairBatch::kLanes;
+        std::uint32_t pair_of[kLanes], contributing[kLanes], apart[kLanes];
+        const std::size_t pair_end = blocks.pair_start[b + 1];
+        for (std::size_t k0 = blocks.pair_start[b]; k0 < pair_end; k0 += kLanes) {
+          const std::size_t k1 = std::min(k0 + kLanes, pair_end);
+          // Pass 1, without a data-dependent branch (the distance test is unpredictable): the near own pairs
+          // go to the batch, the pairs that add to a sum (near own pairs, active cross pairs) to
+          // `contributing` in pair order, the own pairs out of reach that may hold a history to `apart`.
+          std::size_t m = 0, contributions = 0, apart_count = 0;
+          for (std::size_t k = k0; k < k1; ++k) {
+            const std::uint32_t i = first[k], j = second[k];
+            const bool cross = j >= end;  // evaluated in phase 1
+            Vec3 d = x[i] - x[j];
+            shift(d.x, 0);
+            shift(d.y, 1);
+            shift(d.z, 2);
+            const double dist2 = norm2(d);
+            const double contact_distance = radius[i] + radius[j];
+            // The scalar loop's rejection for Hertz (NaN counts as near, to be caught by the finite check).
+            const bool near = !cross & !(dist2 >= contact_distance * contact_distance) & (dist2 != 0.0);
+            batch.dx[m] = d.x;
+            batch.dy[m] = d.y;
+            batch.dz[m] = d.z;
+            batch.dist2[m] = dist2;
+            pair_of[m] = static_cast<std::uint32_t>(k);
+            m += near ? 1 : 0;
+            contributing[contributions] = static_cast<std::uint32_t>(k);
+            contributions += (near | (cross & (active_of[k] != 0))) ? 1 : 0;
+            apart[apart_count] = static_cast<std::uint32_t>(k);
+            apart_count += (!cross & !near & (!inactive_histories_empty | (active_of[k] != 0))) ? 1 : 0;
+          }
+          for (std::size_t q = 0; q < apart_count; ++q) {
+            const std::size_t k = apart[q];
+            active_of[k] = 0;
+            ContactHistory& history = history_of[k];
+            if (!is_default(history)) history = ContactHistory{};
+          }
+          for (std::size_t q = 0; q < m; ++q) {
+            const std::size_t k = pair_of[q];
+            const std::uint32_t i = first[k], j = second[k];
+            batch.radius_i[q] = radius[i];
+            batch.radius_j[q] = radius[j];
+            batch.mass_i[q] = mass[i];
+            batch.mass_j[q] = mass[j];
+            const Vec3 dv = v[i] - v[j];
+            batch.dvx[q] = dv.x;
+            batch.dvy[q] = dv.y;
+            batch.dvz[q] = dv.z;
+            batch.wix[q] = w[i].x;
+            batch.wiy[q] = w[i].y;
+            batch.wiz[q] = w[i].z;
+            batch.wjx[q] = w[j].x;
+            batch.wjy[q] = w[j].y;
+            batch.wjz[q] = w[j].z;
+            const Vec3& spring = history_of[k].tangential_spring_m;
+            batch.spring_x[q] = spring.x;
+            batch.spring_y[q] = spring.y;
+            batch.spring_z[q] = spring.z;
+          }
+          detail::evaluate_hertz_mindlin_batch(batch_constants, batch, m);
+          // Pass 2 in pair order: an active cross pair adds its stored record, a near own pair its lane (the
+          // lanes are the near own pairs in pair order).
+          std::size_t lane = 0;
+          for (std::size_t q = 0; q < contributions; ++q) {
+            const std::size_t k = contributing[q];
+            const std::uint32_t i = first[k], j = second[k];
+            if (j >= end) {
+              force[i] += output[k].force_n;
+              torque[i] += output[k].torque_first_nm;
+              continue;
+            }
+            const std::size_t s = lane++;
+            if (!batch.touching[s]) {  // within round-off of touching: no force (evaluate_contact's δ <= 0)
+              active_of[k] = 0;
+              history_of[k] = ContactHistory{};
+              continue;
+            }
+            active_of[k] = 1;
+            ++pair_active;
+            history_of[k].tangential_spring_m = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
+            PairOutput result;
+            result.force_n = Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
+            result.torque_first_nm = Vec3{batch.tix[s], batch.tiy[s], batch.tiz[s]};
+            result.torque_second_nm = Vec3{batch.tjx[s], batch.tjy[s], batch.tjz[s]};
+            output[k] = result;
+            force[i] += result.force_n;
+            torque[i] += result.torque_first_nm;
+            force[j] -= result.force_n;
+            torque[j] += result.torque_second_nm;
+          }
+        }
+      }
+      for (std::size_t k = batched ? blocks.pair_start[b + 1] : blocks.pair_start[b]; k < blocks.pair_start[b + 1];
+           ++k) {
         const std::uint32_t i = first[k], j = second[k];
         if (j >= end) {  // cross pair, evaluated in phase 1
           if (!active_of[k]) continue;
@@ -876,6 +983,7 @@ bool Simulation::compute_forces(double history_dt_s, bool kick_half_step) {
                      : force_pass<false, false>(history_dt_s, kick_half_step, finite);
   }
   active_contacts_ = active;
+  inactive_history_empty_version_ = cohesive ? static_cast<std::size_t>(-1) : list_version_;
   return finite;
 }
 

@@ -183,6 +183,10 @@ class Simulation {
   };
   ForceBlocks blocks_;
   std::size_t list_version_ = 0;  // incremented by every list build
+  /// list_version_ of the last non-cohesive force pass, which leaves every pair without a force with an empty
+  /// history (Hertz resets it on separation); a JKR pass may not (a history from another law is kept until the
+  /// pair first touches). While it equals list_version_, a pair inactive in the last pass needs no history check.
+  std::size_t inactive_history_empty_version_ = static_cast<std::size_t>(-1);
   // Wall-contact history: fixed slots per particle, keyed by wall·2^16 + patch + 1 (0 = free).
   static constexpr int wall_slots = 6;
   std::vector<std::uint32_t> wall_slot_key_;
