@@ -563,13 +563,15 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
   const std::size_t material_count = materials_.size();
   const bool single_model = material_count == 1;
   const bool need_rolling_inertia = Rolling && settings_.model.rolling == RollingLaw::epsd;
-  // One Hertz–Mindlin model for all pairs, no rolling: the own pairs of a block go through the batch kernel.
-  const bool batched = !Cohesive && !Rolling && single_model && detail::batch_covers(models[0]);
+  // One Hertz– or JKR–Mindlin model for all pairs, no rolling: the own pairs of a block go through the batch
+  // kernels (pair_batch.hpp).
+  const detail::BatchLaw batch_law = !Rolling && single_model ? detail::batch_law(models[0]) : detail::BatchLaw::none;
+  const bool batched = batch_law == (Cohesive ? detail::BatchLaw::jkr_mindlin : detail::BatchLaw::hertz_mindlin);
   // Pairs inactive in the last pass have empty histories (see inactive_history_empty_version_): the pairs out of
   // reach need no history check unless they had a force.
   const bool inactive_histories_empty = inactive_history_empty_version_ == list_version_;
-  const detail::HertzMindlinConstants batch_constants =
-      batched ? detail::hertz_mindlin_constants(models[0], history_dt_s) : detail::HertzMindlinConstants{};
+  const detail::BatchConstants batch_constants =
+      batched ? detail::batch_constants(models[0], history_dt_s) : detail::BatchConstants{};
   const double dt = history_dt_s;  // spring increments v·dt (0 when re-evaluating the same instant)
   const double half = 0.5 * dt_;
   const double range = particle_range_m_;
@@ -693,6 +695,9 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       return true;
     };
     double memo_r_eff = -1.0, memo_cbrt_r_eff = 0.0;
+    // The batch's memo of R*^{1/3}, keyed by the pair's radii and masses.
+    double memo_radius_i = -1.0, memo_radius_j = -1.0, memo_mass_i = -1.0, memo_mass_j = -1.0;
+    double memo_batch_cbrt_r_eff = 0.0;
     detail::PairBatch batch;  // ~17 kB of this thread's stack, filled per run of pairs
     std::vector<WallContact>& buffer = thread_wall_buffers_[thread];
     std::vector<WallLoad>& local_loads = thread_wall_loads_[thread];
@@ -726,8 +731,8 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
         torque[j] += output[k].torque_second_nm;
       }
       if (batched) {
-        // Hertz–Mindlin: the block's pairs in runs of up to kLanes. Pass 1 finds the own pairs within the contact
-        // distance (the others lose their history), the kernel evaluates them several at once (pair_batch.cpp,
+        // Hertz– or JKR–Mindlin: the block's pairs in runs of up to kLanes. Pass 1 finds the own pairs within
+        // reach (the others lose their history), the kernel evaluates them several at once (pair_batch.cpp,
         // the same bits as evaluate_pair), pass 2 stores and adds in pair order, so every sum adds the same
         // terms in the same order as the scalar loop below.
         constexpr std::size_t kLanes = detail::PairBatch::kLanes;
@@ -748,8 +753,10 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             shift(d.z, 2);
             const double dist2 = norm2(d);
             const double contact_distance = radius[i] + radius[j];
-            // The scalar loop's rejection for Hertz (NaN counts as near, to be caught by the finite check).
-            const bool near = !cross & !(dist2 >= contact_distance * contact_distance) & (dist2 != 0.0);
+            // The scalar loop's rejection (NaN counts as near, to be caught by the finite check): the contact
+            // distance for Hertz, the break-off reach for JKR.
+            const double reach = Cohesive ? contact_distance + range : contact_distance;
+            const bool near = !cross & !(dist2 >= reach * reach) & (dist2 != 0.0);
             batch.dx[m] = d.x;
             batch.dy[m] = d.y;
             batch.dz[m] = d.z;
@@ -784,12 +791,34 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             batch.wjx[q] = w[j].x;
             batch.wjy[q] = w[j].y;
             batch.wjz[q] = w[j].z;
-            const Vec3& spring = history_of[k].tangential_spring_m;
-            batch.spring_x[q] = spring.x;
-            batch.spring_y[q] = spring.y;
-            batch.spring_z[q] = spring.z;
+            const ContactHistory& history = history_of[k];
+            batch.spring_x[q] = history.tangential_spring_m.x;
+            batch.spring_y[q] = history.tangential_spring_m.y;
+            batch.spring_z[q] = history.tangential_spring_m.z;
+            if constexpr (Cohesive) {
+              batch.history_touching[q] = history.touching;
+              batch.contact_radius[q] = history.contact_radius_m;
+              // R*^{1/3}, one cube root per distinct (r_i, r_j, m_i, m_j) in a row (R* as evaluate_pair forms it).
+              if (radius[i] != memo_radius_i || radius[j] != memo_radius_j || mass[i] != memo_mass_i ||
+                  mass[j] != memo_mass_j) {
+                memo_radius_i = radius[i];
+                memo_radius_j = radius[j];
+                memo_mass_i = mass[i];
+                memo_mass_j = mass[j];
+                const double contact_distance = radius[i] + radius[j];
+                const double radius_product = radius[i] * radius[j];
+                const double mass_sum = mass[i] + mass[j];
+                const double inverse_all = 1.0 / (radius_product * contact_distance * mass_sum);
+                memo_batch_cbrt_r_eff = std::cbrt(radius_product * radius_product * mass_sum * inverse_all);
+              }
+              batch.cbrt_r_eff[q] = memo_batch_cbrt_r_eff;
+            }
           }
-          detail::evaluate_hertz_mindlin_batch(batch_constants, batch, m);
+          if constexpr (Cohesive) {
+            detail::evaluate_jkr_mindlin_batch(batch_constants, batch, m);
+          } else {
+            detail::evaluate_hertz_mindlin_batch(batch_constants, batch, m);
+          }
           // Pass 2 in pair order: an active cross pair adds its stored record, a near own pair its lane (the
           // lanes are the near own pairs in pair order).
           std::size_t lane = 0;
@@ -802,14 +831,19 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
               continue;
             }
             const std::size_t s = lane++;
-            if (!batch.touching[s]) {  // within round-off of touching: no force (evaluate_contact's δ <= 0)
+            if (batch.state[s] != detail::lane_contact) {
               active_of[k] = 0;
-              history_of[k] = ContactHistory{};
+              if (batch.state[s] == detail::lane_separated) history_of[k] = ContactHistory{};
               continue;
             }
             active_of[k] = 1;
             ++pair_active;
-            history_of[k].tangential_spring_m = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
+            ContactHistory& history = history_of[k];
+            history.tangential_spring_m = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
+            if constexpr (Cohesive) {
+              history.touching = 1;
+              history.contact_radius_m = batch.contact_radius[s];
+            }
             PairOutput result;
             result.force_n = Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
             result.torque_first_nm = Vec3{batch.tix[s], batch.tiy[s], batch.tiz[s]};
