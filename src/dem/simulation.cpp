@@ -461,12 +461,30 @@ void Simulation::build_wall_masks() {
   }
 }
 
+void detail::correct_balance_factors(std::vector<double>& factor, const std::vector<std::size_t>& block_start,
+                                     const std::vector<double>& block_seconds) {
+  const std::size_t blocks = block_seconds.size();
+  if (blocks < 2 || block_start.size() != blocks + 1 || block_start[blocks] > factor.size()) return;
+  double total = 0.0;
+  for (const double t : block_seconds) total += t;
+  if (!(total > 0.0)) return;
+  const double mean = total / static_cast<double>(blocks);
+  for (std::size_t t = 0; t < blocks; ++t) {
+    // By at most 25 % a build (timing noise must not swing the boundaries), between 1/4 and 4 overall.
+    const double correction = std::clamp(block_seconds[t] / mean, 0.8, 1.25);
+    for (std::size_t i = block_start[t]; i < block_start[t + 1]; ++i) {
+      factor[i] = std::clamp(factor[i] * correction, 0.25, 4.0);
+    }
+  }
+}
+
 void Simulation::build_force_blocks(std::size_t blocks) {
   const std::size_t n = particles_.size();
   const std::size_t pairs = list_.pair_count();
   const std::uint32_t* first = list_.first().data();
   const std::uint32_t* second = list_.second().data();
   ForceBlocks& b = blocks_;
+  const std::size_t old_blocks = b.blocks, old_particles = b.particles;
   b.blocks = blocks;
   b.list_version = list_version_;
   b.particles = n;
@@ -477,6 +495,17 @@ void Simulation::build_force_blocks(std::size_t blocks) {
   // pair alike, in the settled 100k bed one block had 11 % more touching pairs of its own, and its thread 7 %
   // more time in the force pass.)
   const bool weigh_by_history = pair_history_.size() == pairs;
+  // The estimate misses what the measurement sees (the batch kernels change the relative costs; walls, denser
+  // layers): each particle's cost is scaled by a factor that the blocks' measured phase-2 times correct at every
+  // build (correct_balance_factors).
+  const bool measured = old_particles == n && old_blocks == blocks && blocks > 1 && balance_factor_.size() == n &&
+                        block_seconds_.size() == blocks && b.particle_start.size() == blocks + 1;
+  if (measured) {
+    detail::correct_balance_factors(balance_factor_, b.particle_start, block_seconds_);  // the old blocks
+  } else {
+    balance_factor_.assign(n, 1.0);
+  }
+  block_seconds_.assign(blocks, 0.0);
   std::vector<double> cost(n + 1, 0.0);
   b.particle_start.assign(blocks + 1, n);
   b.particle_start[0] = 0;
@@ -491,7 +520,7 @@ void Simulation::build_force_blocks(std::size_t blocks) {
         c += weigh_by_history && !is_default(pair_history_[k]) ? 4.0 : 1.0;
       }
       if (near < near_wall_particles_.size() && near_wall_particles_[near] == i) { c += 2.0; ++near; }
-      cost[i + 1] = cost[i] + c;
+      cost[i + 1] = cost[i] + c * balance_factor_[i];
     }
     std::vector<std::size_t> start(blocks + 1, n);
     start[0] = 0;
@@ -595,6 +624,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
   const std::uint32_t* near_wall = near_wall_particles_.data();
   const ForceBlocks& blocks = blocks_;
   const std::size_t block_count = blocks.blocks;
+  double* block_seconds = block_seconds_.data();  // sized by build_force_blocks
   std::exception_ptr wall_error;  // an exception must not leave an OpenMP region: keep the first, rethrow after
   std::size_t active = 0, pair_active = 0, overflows = 0;
   bool finite = true;
@@ -718,6 +748,9 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     }
     // Phase 2: per block, gravity, incoming cross pairs, own pairs (pair order), walls, the half kick.
     for (std::size_t b = thread; b < block_count; b += team) {
+#ifdef _OPENMP
+      const double started_s = block_count > 1 ? omp_get_wtime() : 0.0;
+#endif
       const std::size_t begin = blocks.particle_start[b], end = blocks.particle_start[b + 1];
       for (std::size_t i = begin; i < end; ++i) {
         force[i] = g * mass[i];
@@ -967,6 +1000,9 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
           finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
         }
       }
+#ifdef _OPENMP
+      if (block_count > 1) block_seconds[b] += omp_get_wtime() - started_s;  // block b is this thread's alone
+#endif
     }
   }
   if (wall_error) std::rethrow_exception(wall_error);

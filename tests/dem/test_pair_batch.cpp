@@ -348,3 +348,26 @@ TEST(PairBatch, BatchedForcePassMatchesTheScalarForcePassExactly) {
   }
   set_dem_threads(default_threads);
 }
+
+TEST(ForceBalance, MeasuredBlockTimesMoveTheCostTowardsTheSlowBlock) {
+  // Three blocks of 4, 3 and 5 particles; the first took twice the mean, the second the mean, the third a
+  // third of it: their factors are scaled by the capped corrections 1.25, 1 and 0.8.
+  std::vector<double> factor(12, 1.0);
+  factor[11] = 0.26;  // the lower bound 1/4 holds
+  const std::vector<std::size_t> start{0, 4, 7, 12};
+  detail::correct_balance_factors(factor, start, {2.0, 1.0, 1.0 / 3.0});
+  // mean = (2 + 1 + 1/3) / 3 = 10/9: ratios 1.8 -> 1.25, 0.9, 0.3 -> 0.8
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_DOUBLE_EQ(factor[i], 1.25);
+  for (std::size_t i = 4; i < 7; ++i) EXPECT_DOUBLE_EQ(factor[i], 0.9);
+  for (std::size_t i = 7; i < 11; ++i) EXPECT_DOUBLE_EQ(factor[i], 0.8);
+  EXPECT_DOUBLE_EQ(factor[11], 0.25);
+  // Repeated, the slow block's factor saturates at 4.
+  for (int k = 0; k < 20; ++k) detail::correct_balance_factors(factor, start, {2.0, 1.0, 1.0 / 3.0});
+  EXPECT_DOUBLE_EQ(factor[0], 4.0);
+  // Nothing measured, one block, or sizes that do not match: no change.
+  const std::vector<double> before = factor;
+  detail::correct_balance_factors(factor, start, {0.0, 0.0, 0.0});
+  detail::correct_balance_factors(factor, {0, 12}, {1.0});
+  detail::correct_balance_factors(factor, {0, 4, 13}, {1.0, 2.0});
+  EXPECT_EQ(factor, before);
+}

@@ -38,6 +38,14 @@ struct WallLoad {
   Vec3 torque_about_origin_nm;
 };
 
+namespace detail {
+/// The force pass's measured balance: scales the per-particle cost factors of each block [block_start[t],
+/// block_start[t+1]) by its phase-2 time over the blocks' mean, by at most ×1.25 or ×0.8 per call and kept
+/// within [1/4, 4]. No change when there is one block, no time measured or the sizes do not match.
+void correct_balance_factors(std::vector<double>& factor, const std::vector<std::size_t>& block_start,
+                             const std::vector<double>& block_seconds);
+}  // namespace detail
+
 class Simulation {
  public:
   explicit Simulation(const SimulationSettings& settings);
@@ -182,6 +190,11 @@ class Simulation {
     std::vector<std::uint32_t> incoming;  ///< per block, in pair order: cross pairs whose second it owns
   };
   ForceBlocks blocks_;
+  /// Measured balance (threaded passes): the seconds each block spent in phase 2 since the blocks were built,
+  /// and a per-particle factor on the estimated cost, corrected at every build by the blocks' measured times
+  /// (the block boundaries change who evaluates what, never a result: any partition sums in list order).
+  std::vector<double> block_seconds_;
+  std::vector<double> balance_factor_;
   std::size_t list_version_ = 0;  // incremented by every list build
   /// list_version_ of the last non-cohesive force pass, which leaves every pair without a force with an empty
   /// history (Hertz resets it on separation); a JKR pass may not (a history from another law is kept until the
