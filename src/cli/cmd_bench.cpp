@@ -19,6 +19,7 @@ struct BenchPackedBedOptions {
   std::size_t particles = 20480;
   std::string model = "hertz";
   std::string tangential = "mindlin";
+  bool keep_pair_forces = false;
   int threads = 1;
   std::size_t steps = 2000;
   std::size_t relax_steps = 1000;
@@ -55,6 +56,7 @@ void run_packed_bed(const BenchPackedBedOptions& o) {
   b.spec.tangential =
       o.tangential == "mindlin_deresiewicz" ? dem::TangentialLaw::mindlin_deresiewicz : dem::TangentialLaw::mindlin;
   b.spec.seed = o.seed;
+  b.spec.keep_pair_forces = o.keep_pair_forces;
   const dem::PackedBedLattice lattice = dem::packed_bed_lattice(o.particles);  // InputError for a bad count
   b.threads = o.threads;
   b.steps = o.steps;
@@ -76,6 +78,7 @@ void run_packed_bed(const BenchPackedBedOptions& o) {
   io::Json j{{"benchmark", "packed-bed"},
              {"model", o.model},
              {"tangential", o.tangential},
+             {"keep_pair_forces", o.keep_pair_forces},
              {"particles", r.particles},
              {"lattice", {lattice.nx, lattice.ny, lattice.nz}},
              {"steps", r.steps},
@@ -142,6 +145,9 @@ const CommandRegistrar reg(80, [](CLI::App& app) {
                   "codes then time the very same bed")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--no-cache", o->no_cache, "settle afresh and do not write the cache");
+  cmd->add_flag("--keep-pair-forces", o->keep_pair_forces,
+                "store every pair's force each step as the engine does by default (needed only to remove particles "
+                "between steps; the bed removes none, so by default it does not)");
   add_output_options(cmd, o->output);
   cmd->callback([o] { run_packed_bed(*o); });
 });

@@ -374,6 +374,13 @@ std::size_t Simulation::remove_particles(const std::vector<std::uint32_t>& ids) 
 std::size_t Simulation::keep_only(const std::vector<std::size_t>& kept) {
   const std::size_t n = particles_.size();
   if (kept.size() == n) return 0;
+  if (initialized_ && rebuilds_ > 0 && !settings_.keep_pair_forces) {
+    throw InputError("DEM remove_particles",
+                     "this simulation does not keep the pair forces of the last evaluation "
+                     "(SimulationSettings::keep_pair_forces = false), which removing particles between steps needs "
+                     "to correct the neighbours' forces; nothing was removed",
+                     "set SimulationSettings::keep_pair_forces = true when the simulation is created");
+  }
   std::vector<unsigned char> removed(n, 1);
   for (std::size_t i : kept) removed[i] = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -592,6 +599,8 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
   const std::size_t material_count = materials_.size();
   const bool single_model = material_count == 1;
   const bool need_rolling_inertia = Rolling && settings_.model.rolling == RollingLaw::epsd;
+  // Own pairs' results are stored only for remove_particles (cross pairs always: phase 2 reads them).
+  const bool keep_outputs = settings_.keep_pair_forces;
   // One Hertz– or JKR–Mindlin model for all pairs, no rolling: the own pairs of a block go through the batch
   // kernels (pair_batch.hpp).
   const detail::BatchLaw batch_law = !Rolling && single_model ? detail::batch_law(models[0]) : detail::BatchLaw::none;
@@ -881,7 +890,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             result.force_n = Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
             result.torque_first_nm = Vec3{batch.tix[s], batch.tiy[s], batch.tiz[s]};
             result.torque_second_nm = Vec3{batch.tjx[s], batch.tjy[s], batch.tjz[s]};
-            output[k] = result;
+            if (keep_outputs) output[k] = result;
             force[i] += result.force_n;
             torque[i] += result.torque_first_nm;
             force[j] -= result.force_n;
@@ -905,7 +914,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
         active_of[k] = touching ? 1 : 0;
         if (!touching) continue;
         ++pair_active;
-        output[k] = result;
+        if (keep_outputs) output[k] = result;
         force[i] += result.force_n;
         torque[i] += result.torque_first_nm;
         force[j] -= result.force_n;

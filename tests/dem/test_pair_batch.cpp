@@ -293,8 +293,9 @@ TEST(PairBatch, BatchedForcePassMatchesTheScalarForcePassExactly) {
   // second material with the very same properties sends the same bed through the scalar loop: the two runs must
   // agree bit for bit (positions, velocities, spins), on one thread and on several (cross pairs, incoming
   // pairs), polydisperse (the JKR kernel's R*^{1/3} memo).
-  auto run = [](bool jkr, bool two_materials, std::size_t threshold) {
+  auto run = [](bool jkr, bool two_materials, std::size_t threshold, bool keep_pair_forces = true) {
     SimulationSettings s;
+    s.keep_pair_forces = keep_pair_forces;
     if (jkr) s.model.normal = NormalLaw::jkr;
     const double w = 0.012;
     s.box = Box{{0, 0, 0}, {w, w, 0.03}, {true, true, false}};
@@ -331,7 +332,7 @@ TEST(PairBatch, BatchedForcePassMatchesTheScalarForcePassExactly) {
       set_dem_threads(threads);
       const std::size_t threshold = threads == 1 ? std::size_t(-1) : 0;
       const auto batched = run(jkr, false, threshold);
-      const auto scalar = run(jkr, true, threshold);
+      const auto scalar = run(jkr, true, threshold, false);  // without the own pairs' records: the same run
       EXPECT_GT(batched->neighbor_rebuilds(), 2u);
       EXPECT_GT(batched->active_pair_contacts(), 20u);
       const auto& a = batched->particles();

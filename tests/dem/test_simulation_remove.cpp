@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <string>
 
 #include "auger/core/error.hpp"
 #include "auger/dem/simulation.hpp"
@@ -88,7 +89,8 @@ TEST(RemoveParticles, CountMassIdsHistoriesAndNeighbourList) {
   // Ids: the survivors are exactly the old ids minus the removed ones.
   std::set<std::uint32_t> ids(p.id.begin(), p.id.end());
   EXPECT_EQ(ids.size(), n - 4);
-  for (std::uint32_t id = 0; id < n; ++id) EXPECT_EQ(ids.count(id), std::count(doomed.begin(), doomed.end(), id) ? 0u : 1u);
+  for (std::uint32_t id = 0; id < n; ++id)
+    EXPECT_EQ(ids.count(id), std::count(doomed.begin(), doomed.end(), id) ? 0u : 1u);
   // Histories: the survivors' contact kept its spring bit for bit; none is left for a removed id.
   const ContactHistory* h = sim->pair_history(keep_a, keep_b);
   ASSERT_NE(h, nullptr);
@@ -196,4 +198,20 @@ TEST(RemoveParticles, PredicateEmptyListAndUnknownIds) {
   fresh->initialize();
   fresh->run_steps(10);
   EXPECT_EQ(fresh->particles().size(), n - 2);
+  // A simulation that does not keep the pair forces refuses once forces exist, naming the setting, and removes
+  // nothing (before initialize() it can: there are no forces to correct).
+  SimulationSettings without;
+  without.keep_pair_forces = false;
+  auto lean = test_beds::make_small_bed(without, spec, frictional());
+  EXPECT_EQ(lean->remove_particles({0}), 1u);
+  lean->initialize();
+  lean->run_steps(10);
+  try {
+    lean->remove_particles({1});
+    ADD_FAILURE() << "expected an InputError";
+  } catch (const auger::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("keep_pair_forces"), std::string::npos) << e.what();
+  }
+  EXPECT_EQ(lean->particles().size(), n - 1);
+  EXPECT_EQ(lean->removed_count(), 1u);
 }

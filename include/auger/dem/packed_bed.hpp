@@ -38,6 +38,9 @@ struct PackedBedSpec {
   double initial_speed_m_s = 0.1;        ///< uniform in ±speed per velocity component
   /// Loops over fewer items than this run on one thread (SimulationSettings::parallel_threshold).
   std::size_t parallel_threshold = 2048;
+  /// SimulationSettings::keep_pair_forces: the bed removes no particle, so it need not store every pair's
+  /// force (`auger bench packed-bed --keep-pair-forces` times the engine's default, which does).
+  bool keep_pair_forces = false;
 };
 
 /// Material constants of the benchmark bed (SI).

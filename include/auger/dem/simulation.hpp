@@ -29,6 +29,11 @@ struct SimulationSettings {
   /// Delete particles whose centre left the box along a non-periodic axis (an outlet); checked at every list
   /// rebuild. Their mass and number are accumulated (removed_mass_kg, removed_count).
   bool remove_outside_box = false;
+  /// Store every pair's force and torques of the last evaluation (72 bytes per touching pair and step), which
+  /// remove_particles needs to take a removed particle's contributions out of its neighbours' forces. A run
+  /// that removes no particle between steps may set false: the pass then stores only the pairs that cross a
+  /// thread's block (which it needs itself), and remove_particles refuses with an InputError once forces exist.
+  bool keep_pair_forces = true;
 };
 
 /// Force and torque (about the origin) that the particles exert on one wall, summed over the last force
