@@ -48,8 +48,8 @@ auger_add_fuzzer(fuzz_discrepancy_data SOURCES ${_src}/calib/discrepancy_data.cp
 # The DEM engine with what the conveyor case and its checkpoint need (OpenMP: clang's libomp), instrumented like
 # the readers; shared by fuzz_checkpoint and fuzz_dem_case.
 add_library(auger_fuzz_dem STATIC
-  ${_src}/dem/checkpoint.cpp ${_src}/dem/simulation.cpp ${_src}/dem/neighbor_list.cpp ${_src}/dem/contact_model.cpp
-  ${_src}/dem/contact_laws.cpp ${_src}/dem/particles.cpp ${_src}/dem/walls.cpp)
+  ${_src}/dem/checkpoint.cpp ${_src}/dem/simulation.cpp ${_src}/dem/pair_batch.cpp ${_src}/dem/neighbor_list.cpp
+  ${_src}/dem/contact_model.cpp ${_src}/dem/contact_laws.cpp ${_src}/dem/particles.cpp ${_src}/dem/walls.cpp)
 target_compile_options(auger_fuzz_dem PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(auger_fuzz_dem PUBLIC auger_fuzz_readers OpenMP::OpenMP_CXX)
 
