@@ -653,6 +653,14 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       if (c > half_length[axis]) c -= length[axis];
       else if (c < -half_length[axis]) c += length[axis];
     };
+    // x_i − x_j, minimum image (the scalar loop and the batch's pass 1 alike).
+    auto separation = [=](std::uint32_t i, std::uint32_t j) AUGER_DEM_LAMBDA_INLINE -> Vec3 {
+      Vec3 d = x[i] - x[j];
+      shift(d.x, 0);
+      shift(d.y, 1);
+      shift(d.z, 2);
+      return d;
+    };
     // One pair: its force on the first particle and the torques on both into `result`, the history updated.
     // Returns false (history reset where needed) when the pair exerts no force. `memo_*`: R*^{1/3} of the last
     // JKR contact of this thread, one cube root per distinct R* (one in a monodisperse bed). Defined inside the
@@ -660,10 +668,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     // reloaded through the shared variables after every store.
     auto evaluate_pair = [=](std::size_t k, std::uint32_t i, std::uint32_t j, PairOutput& result, double& memo_r_eff,
                              double& memo_cbrt_r_eff) AUGER_DEM_LAMBDA_INLINE -> bool {
-      Vec3 d = x[i] - x[j];
-      shift(d.x, 0);
-      shift(d.y, 1);
-      shift(d.z, 2);
+      const Vec3 d = separation(i, j);
       const double dist2 = norm2(d);
       const double contact_distance = radius[i] + radius[j];
       const double reach = contact_distance + range;
@@ -789,10 +794,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
           for (std::size_t k = k0; k < k1; ++k) {
             const std::uint32_t i = first[k], j = second[k];
             const bool cross = j >= end;  // evaluated in phase 1
-            Vec3 d = x[i] - x[j];
-            shift(d.x, 0);
-            shift(d.y, 1);
-            shift(d.z, 2);
+            const Vec3 d = separation(i, j);
             const double dist2 = norm2(d);
             const double contact_distance = radius[i] + radius[j];
             // The scalar loop's rejection (NaN counts as near, to be caught by the finite check): the contact
@@ -897,28 +899,28 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             torque[j] += result.torque_second_nm;
           }
         }
-      }
-      for (std::size_t k = batched ? blocks.pair_start[b + 1] : blocks.pair_start[b]; k < blocks.pair_start[b + 1];
-           ++k) {
-        const std::uint32_t i = first[k], j = second[k];
-        if (j >= end) {  // cross pair, evaluated in phase 1
-          if (!active_of[k]) continue;
-          force[i] += output[k].force_n;
-          torque[i] += output[k].torque_first_nm;
-          continue;
+      } else {
+        for (std::size_t k = blocks.pair_start[b]; k < blocks.pair_start[b + 1]; ++k) {
+          const std::uint32_t i = first[k], j = second[k];
+          if (j >= end) {  // cross pair, evaluated in phase 1
+            if (!active_of[k]) continue;
+            force[i] += output[k].force_n;
+            torque[i] += output[k].torque_first_nm;
+            continue;
+          }
+          // Evaluated into a local and stored once (remove_particles reads the record): adding from the stored
+          // record would reload what was just written, a store-to-load forwarding stall on every contact.
+          PairOutput result;
+          const bool touching = evaluate_pair(k, i, j, result, memo_r_eff, memo_cbrt_r_eff);
+          active_of[k] = touching ? 1 : 0;
+          if (!touching) continue;
+          ++pair_active;
+          if (keep_outputs) output[k] = result;
+          force[i] += result.force_n;
+          torque[i] += result.torque_first_nm;
+          force[j] -= result.force_n;
+          torque[j] += result.torque_second_nm;
         }
-        // Evaluated into a local and stored once (remove_particles reads the record): adding from the stored
-        // record would reload what was just written, a store-to-load forwarding stall on every contact.
-        PairOutput result;
-        const bool touching = evaluate_pair(k, i, j, result, memo_r_eff, memo_cbrt_r_eff);
-        active_of[k] = touching ? 1 : 0;
-        if (!touching) continue;
-        ++pair_active;
-        if (keep_outputs) output[k] = result;
-        force[i] += result.force_n;
-        torque[i] += result.torque_first_nm;
-        force[j] -= result.force_n;
-        torque[j] += result.torque_second_nm;
       }
       if (wall_count > 0) {
         auto walls_of = [&](std::size_t i) {

@@ -171,8 +171,8 @@ class Simulation {
   NeighborList list_;
   std::vector<ContactHistory> pair_history_;   // parallel to the list's pairs
   /// Result of one pair in the last force evaluation: force on the first particle (the second gets −force)
-  /// and the torques on each. Valid where pair_active_ is 1 (kept for remove_particles and for pairs that
-  /// cross a block boundary of the threaded force pass).
+  /// and the torques on each. Valid where pair_active_ is 1 for pairs that cross a block boundary of the threaded
+  /// force pass, and for all pairs when settings_.keep_pair_forces (remove_particles needs them).
   struct PairOutput {
     Vec3 force_n, torque_first_nm, torque_second_nm;
   };
