@@ -125,12 +125,12 @@ void Simulation::write_checkpoint(const std::string& path) const {
   }
   std::uint64_t stored = 0;
   for (std::size_t k = 0; k < pair_history_.size() && k < list_.pair_count(); ++k) {
-    if (!history_is_empty(pair_history_[k])) ++stored;
+    if (!pair_history_.empty_at(k)) ++stored;
   }
   w.put(stored);
   for (std::size_t k = 0; k < pair_history_.size() && k < list_.pair_count(); ++k) {
-    ContactHistory h = pair_history_[k];
-    if (history_is_empty(h)) continue;
+    if (pair_history_.empty_at(k)) continue;
+    ContactHistory h = pair_history_.get(k);
     std::uint32_t a = particles_.id[list_.first()[k]], b = particles_.id[list_.second()[k]];
     if (a > b) {
       std::swap(a, b);

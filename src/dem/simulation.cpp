@@ -259,8 +259,8 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
   } else {
     saved.swap(pending_histories_);  // histories read from a checkpoint, if any
     for (std::size_t k = 0; have_previous && k < pair_history_.size(); ++k) {
-      const ContactHistory& h = pair_history_[k];
-      if (is_default(h)) continue;
+      if (pair_history_.empty_at(k)) continue;
+      const ContactHistory h = pair_history_.get(k);
       const std::uint32_t a = particles_.id[list_.first()[k]], b = particles_.id[list_.second()[k]];
       saved.emplace_back(pair_key(a, b), a < b ? h : flipped(h));
     }
@@ -293,10 +293,11 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
                 settings_.parallel_threshold);
   const std::size_t pairs = list_.pair_count();
   // Every entry is written below (carried over or default), in parallel: no serial clearing pass first.
-  resize_keeping_memory(pair_history_, pairs);
+  pair_history_.set_cold(needs_cold_history(settings_.model));
+  pair_history_.resize(pairs);
   const std::uint32_t* first = list_.first().data();
   const std::uint32_t* second = list_.second().data();
-  ContactHistory* history = pair_history_.data();
+  PairHistories& history = pair_history_;
   const auto loop_count = static_cast<std::ptrdiff_t>(pairs);
   const bool parallel = particles_.size() >= settings_.parallel_threshold;
   if (by_index && !previous_first_.empty()) {
@@ -307,22 +308,23 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
     for (std::size_t i = 0; i < n; ++i) previous_start_[i + 1] += previous_start_[i];
     const std::uint32_t* start = previous_start_.data();
     const std::uint32_t* old_second = previous_second_.data();
-    const ContactHistory* old_history = previous_history_.data();
+    const PairHistories& old_history = previous_history_;
 #pragma omp parallel for schedule(static) if (parallel)
     for (std::ptrdiff_t kk = 0; kk < loop_count; ++kk) {
       const auto k = static_cast<std::size_t>(kk);
       const std::uint32_t i = first[k], j = second[k];
-      ContactHistory carried{};
+      bool carried = false;
       for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
         if (old_second[q] == j) {
-          carried = old_history[q];
+          history.copy(k, old_history, q);
+          carried = true;
           break;
         }
       }
-      history[k] = carried;
+      if (!carried) history.reset(k);
     }
   } else if (saved.empty()) {
-    std::fill(pair_history_.begin(), pair_history_.end(), ContactHistory{});
+    pair_history_.reset_all();
   } else {
     const std::uint32_t* id = particles_.id.data();
 #pragma omp parallel for schedule(static) if (parallel)
@@ -332,7 +334,11 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
       const std::uint64_t key = pair_key(a, b);
       auto it = std::lower_bound(saved.begin(), saved.end(), key,
                                  [](const auto& x, std::uint64_t v) { return x.first < v; });
-      history[k] = it != saved.end() && it->first == key ? (a < b ? it->second : flipped(it->second)) : ContactHistory{};
+      if (it != saved.end() && it->first == key) {
+        history.set(k, a < b ? it->second : flipped(it->second));
+      } else {
+        history.reset(k);
+      }
     }
   }
   resize_keeping_memory(pair_output_, pairs);  // valid where pair_active_ says so
@@ -428,12 +434,12 @@ void Simulation::reverse_storage_order() {
   rebuild(false, &order);
 }
 
-const ContactHistory* Simulation::pair_history(std::uint32_t id_a, std::uint32_t id_b) const {
+std::optional<ContactHistory> Simulation::pair_history(std::uint32_t id_a, std::uint32_t id_b) const {
   for (std::size_t k = 0; k < list_.pair_count() && k < pair_history_.size(); ++k) {
     const std::uint32_t a = particles_.id[list_.first()[k]], b = particles_.id[list_.second()[k]];
-    if ((a == id_a && b == id_b) || (a == id_b && b == id_a)) return &pair_history_[k];
+    if ((a == id_a && b == id_b) || (a == id_b && b == id_a)) return pair_history_.get(k);
   }
-  return nullptr;
+  return std::nullopt;
 }
 
 void Simulation::build_wall_masks() {
@@ -524,7 +530,7 @@ void Simulation::build_force_blocks(std::size_t blocks) {
       double c = 1.0;
       for (; k < pairs && first[k] == i; ++k) {
         if (second[k] >= block_end) continue;  // cross pair (second pass)
-        c += weigh_by_history && !is_default(pair_history_[k]) ? 4.0 : 1.0;
+        c += weigh_by_history && !pair_history_.empty_at(k) ? 4.0 : 1.0;
       }
       if (near < near_wall_particles_.size() && near_wall_particles_[near] == i) { c += 2.0; ++near; }
       cost[i + 1] = cost[i] + c * balance_factor_[i];
@@ -592,7 +598,9 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
   const double* mass = particles_.mass_kg.data();
   const double* inertia = particles_.inertia_kg_m2.data();
   const int* material = particles_.material.data();
-  ContactHistory* history_of = pair_history_.data();
+  // Captured by pointer: the lambdas below capture by value.
+  PairHistories* const histories = &pair_history_;
+  PairHistoryHot* const hot_of = pair_history_.hot();
   PairOutput* output = pair_output_.data();
   unsigned char* active_of = pair_active_.data();
   const PairModel* models = pair_models_.data();
@@ -672,10 +680,9 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       const double dist2 = norm2(d);
       const double contact_distance = radius[i] + radius[j];
       const double reach = contact_distance + range;
-      ContactHistory& history = history_of[k];
       // Cheap rejection: squared distance first, no square root for pairs that do not touch.
       if (dist2 >= reach * reach || dist2 == 0.0 || (!Cohesive && dist2 >= contact_distance * contact_distance)) {
-        if (!is_default(history)) history = ContactHistory{};
+        if (!histories->empty_at(k)) histories->reset(k);
         return false;
       }
       const double dist = std::sqrt(dist2);
@@ -721,7 +728,10 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       const PairModel& model =
           single_model ? models[0] : models[static_cast<std::size_t>(material[i]) * material_count + material[j]];
       ContactForce out;
-      if (!evaluate_contact(model, kin, dt, history, out)) return false;
+      ContactHistory history = histories->get(k);
+      const bool touching = evaluate_contact(model, kin, dt, history, out);
+      histories->set(k, history);
+      if (!touching) return false;
       const Vec3 lever_torque = cross(kin.normal, out.tangential_force_n);
       result.force_n = out.force_n;
       result.torque_first_nm = lever_torque * -lever_i;
@@ -815,8 +825,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
           for (std::size_t q = 0; q < apart_count; ++q) {
             const std::size_t k = apart[q];
             active_of[k] = 0;
-            ContactHistory& history = history_of[k];
-            if (!is_default(history)) history = ContactHistory{};
+            if (!histories->empty_at(k)) histories->reset(k);
           }
           for (std::size_t q = 0; q < m; ++q) {
             const std::size_t k = pair_of[q];
@@ -835,7 +844,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             batch.wjx[q] = w[j].x;
             batch.wjy[q] = w[j].y;
             batch.wjz[q] = w[j].z;
-            const ContactHistory& history = history_of[k];
+            const PairHistoryHot& history = hot_of[k];
             batch.spring_x[q] = history.tangential_spring_m.x;
             batch.spring_y[q] = history.tangential_spring_m.y;
             batch.spring_z[q] = history.tangential_spring_m.z;
@@ -877,12 +886,12 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             const std::size_t s = lane++;
             if (batch.state[s] != detail::lane_contact) {
               active_of[k] = 0;
-              if (batch.state[s] == detail::lane_separated) history_of[k] = ContactHistory{};
+              if (batch.state[s] == detail::lane_separated) histories->reset(k);
               continue;
             }
             active_of[k] = 1;
             ++pair_active;
-            ContactHistory& history = history_of[k];
+            PairHistoryHot& history = hot_of[k];
             history.tangential_spring_m = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
             if constexpr (Cohesive) {
               history.touching = 1;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numbers>
+#include <optional>
 #include <random>
 
 #include "auger/core/error.hpp"
@@ -266,9 +267,9 @@ TEST(History, SurvivesRebuildAndReordering) {
     sim->initialize();
     for (int i = 0; i < 400; ++i) sim->step();
     if (perturb) {
-      const ContactHistory* h = sim->pair_history(0, 1);
-      EXPECT_NE(h, nullptr);
-      if (h != nullptr) {
+      const std::optional<ContactHistory> h = sim->pair_history(0, 1);
+      EXPECT_TRUE(h.has_value());
+      if (h.has_value()) {
         EXPECT_GT(norm(h->tangential_spring_m), 0.0);
       }
       sim->reverse_storage_order();
@@ -279,10 +280,10 @@ TEST(History, SurvivesRebuildAndReordering) {
   };
   const auto a = make(false);
   const auto b = make(true);
-  const ContactHistory* ha = a->pair_history(0, 1);
-  const ContactHistory* hb = b->pair_history(0, 1);
-  ASSERT_NE(ha, nullptr);
-  ASSERT_NE(hb, nullptr);
+  const std::optional<ContactHistory> ha = a->pair_history(0, 1);
+  const std::optional<ContactHistory> hb = b->pair_history(0, 1);
+  ASSERT_TRUE(ha.has_value());
+  ASSERT_TRUE(hb.has_value());
   EXPECT_EQ(ha->touching, 1u);
   EXPECT_EQ(hb->touching, 1u);
   // The stored orientation depends on which particle is first; compare magnitudes and per-id velocities.
@@ -321,10 +322,10 @@ TEST(History, CarriedOverByIndexAtRebuildsThatKeepTheStorageOrder) {
   };
   const auto a = make(false);
   const auto b = make(true);
-  const ContactHistory* h01 = b->pair_history(0, 1);
-  const ContactHistory* h12 = b->pair_history(1, 2);
-  ASSERT_NE(h01, nullptr);
-  ASSERT_NE(h12, nullptr);
+  const std::optional<ContactHistory> h01 = b->pair_history(0, 1);
+  const std::optional<ContactHistory> h12 = b->pair_history(1, 2);
+  ASSERT_TRUE(h01.has_value());
+  ASSERT_TRUE(h12.has_value());
   EXPECT_GT(norm(h01->tangential_spring_m), 0.0);
   EXPECT_GT(norm(h12->tangential_spring_m), 0.0);
   EXPECT_GT(b->neighbor_rebuilds(), a->neighbor_rebuilds() + 100);
@@ -356,9 +357,9 @@ TEST(History, MindlinDeresiewiczTurningPointsSurviveReordering) {
     if (perturb) {
       // T·T* and T·T** do not depend on the orientation, but do change sign if one vector is not flipped with
       // the others.
-      const ContactHistory* h = sim->pair_history(0, 1);
-      EXPECT_NE(h, nullptr);
-      if (h != nullptr) {
+      const std::optional<ContactHistory> h = sim->pair_history(0, 1);
+      EXPECT_TRUE(h.has_value());
+      if (h.has_value()) {
         EXPECT_NE(h->tangential_stage, 0u);
         EXPECT_GT(norm(h->turning_load_n), 0.0);
         const double t_t1 = dot(h->tangential_spring_m, h->turning_load_n);
@@ -366,9 +367,9 @@ TEST(History, MindlinDeresiewiczTurningPointsSurviveReordering) {
         const std::uint32_t first = sim->particles().id[0];
         sim->reverse_storage_order();  // no sorted rebuild after it: the next forces see the swapped roles
         EXPECT_NE(sim->particles().id[0], first);
-        const ContactHistory* swapped = sim->pair_history(0, 1);
-        EXPECT_NE(swapped, nullptr);
-        if (swapped != nullptr) {
+        const std::optional<ContactHistory> swapped = sim->pair_history(0, 1);
+        EXPECT_TRUE(swapped.has_value());
+        if (swapped.has_value()) {
           EXPECT_EQ(dot(swapped->tangential_spring_m, swapped->turning_load_n), t_t1);
           EXPECT_EQ(dot(swapped->tangential_spring_m, swapped->second_turning_load_n), t_t2);
           EXPECT_NE(t_t1, 0.0);
@@ -380,10 +381,10 @@ TEST(History, MindlinDeresiewiczTurningPointsSurviveReordering) {
   };
   const auto a = make(false);
   const auto b = make(true);
-  const ContactHistory* ha = a->pair_history(0, 1);
-  const ContactHistory* hb = b->pair_history(0, 1);
-  ASSERT_NE(ha, nullptr);
-  ASSERT_NE(hb, nullptr);
+  const std::optional<ContactHistory> ha = a->pair_history(0, 1);
+  const std::optional<ContactHistory> hb = b->pair_history(0, 1);
+  ASSERT_TRUE(ha.has_value());
+  ASSERT_TRUE(hb.has_value());
   EXPECT_EQ(ha->tangential_stage, hb->tangential_stage);
   EXPECT_NEAR(norm(ha->turning_load_n), norm(hb->turning_load_n), 1e-9 * norm(ha->turning_load_n));
   for (std::uint32_t id = 0; id < 2; ++id) {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <optional>
 #include <set>
 #include <string>
 
@@ -61,8 +62,8 @@ TEST(RemoveParticles, CountMassIdsHistoriesAndNeighbourList) {
   for (std::uint32_t a = 0; a < n && !found; ++a) {
     for (std::uint32_t b = a + 1; b < n && !found; ++b) {
       if (std::count(doomed.begin(), doomed.end(), a) || std::count(doomed.begin(), doomed.end(), b)) continue;
-      const ContactHistory* h = sim->pair_history(a, b);
-      if (h != nullptr && norm2(h->tangential_spring_m) > 0.0) {
+      const std::optional<ContactHistory> h = sim->pair_history(a, b);
+      if (h.has_value() && norm2(h->tangential_spring_m) > 0.0) {
         keep_a = a;
         keep_b = b;
         kept_history = *h;
@@ -73,8 +74,8 @@ TEST(RemoveParticles, CountMassIdsHistoriesAndNeighbourList) {
   ASSERT_TRUE(found) << "no surviving contact with a tangential spring";
   bool doomed_had_contact = false;
   for (std::uint32_t other = 0; other < n; ++other) {
-    const ContactHistory* h = sim->pair_history(17, other);
-    if (other != 17 && h != nullptr && !history_is_empty(*h)) doomed_had_contact = true;
+    const std::optional<ContactHistory> h = sim->pair_history(17, other);
+    if (other != 17 && h.has_value() && !history_is_empty(*h)) doomed_had_contact = true;
   }
   ASSERT_TRUE(doomed_had_contact) << "pick a removed particle that touches another";
 
@@ -92,10 +93,10 @@ TEST(RemoveParticles, CountMassIdsHistoriesAndNeighbourList) {
   for (std::uint32_t id = 0; id < n; ++id)
     EXPECT_EQ(ids.count(id), std::count(doomed.begin(), doomed.end(), id) ? 0u : 1u);
   // Histories: the survivors' contact kept its spring bit for bit; none is left for a removed id.
-  const ContactHistory* h = sim->pair_history(keep_a, keep_b);
-  ASSERT_NE(h, nullptr);
+  const std::optional<ContactHistory> h = sim->pair_history(keep_a, keep_b);
+  ASSERT_TRUE(h.has_value());
   EXPECT_EQ(h->tangential_spring_m, kept_history.tangential_spring_m);
-  for (std::uint32_t other = 0; other < n; ++other) EXPECT_EQ(sim->pair_history(17, other), nullptr);
+  for (std::uint32_t other = 0; other < n; ++other) EXPECT_FALSE(sim->pair_history(17, other).has_value());
   // The list is valid: after a step every overlapping pair of survivors is an active contact.
   sim->step();
   EXPECT_EQ(sim->active_pair_contacts(), overlapping_pairs(*sim));

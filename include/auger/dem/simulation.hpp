@@ -4,12 +4,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "auger/dem/contact_model.hpp"
 #include "auger/dem/neighbor_list.hpp"
+#include "auger/dem/pair_history.hpp"
 #include "auger/dem/particles.hpp"
 #include "auger/dem/wall.hpp"
 
@@ -124,8 +126,8 @@ class Simulation {
   /// Number of particle–particle contacts with a force in the last evaluation (walls excluded).
   std::size_t active_pair_contacts() const noexcept { return active_pair_contacts_; }
   double kinetic_energy_j() const;
-  /// History of the contact between two particles (by persistent id), or nullptr if none is stored.
-  const ContactHistory* pair_history(std::uint32_t id_a, std::uint32_t id_b) const;
+  /// History of the contact between two particles (by persistent id), or nullopt if the pair is not listed.
+  std::optional<ContactHistory> pair_history(std::uint32_t id_a, std::uint32_t id_b) const;
   /// Changes gravity between steps (e.g. a slowly ramped load).
   void set_gravity(const Vec3& gravity_m_s2) noexcept { settings_.gravity_m_s2 = gravity_m_s2; }
   /// Forces a list rebuild and a spatial sort at the next step (tests, after teleporting particles).
@@ -169,7 +171,7 @@ class Simulation {
   std::vector<WallLoad> wall_loads_;
   ParticleArrays particles_;
   NeighborList list_;
-  std::vector<ContactHistory> pair_history_;   // parallel to the list's pairs
+  PairHistories pair_history_;   // parallel to the list's pairs; the cold part when a model needs it
   /// Result of one pair in the last force evaluation: force on the first particle (the second gets −force)
   /// and the torques on each. Valid where pair_active_ is 1 for pairs that cross a block boundary of the threaded
   /// force pass, and for all pairs when settings_.keep_pair_forces (remove_particles needs them).
@@ -213,7 +215,7 @@ class Simulation {
   // The previous list and its histories during a rebuild that keeps every storage index (scratch kept between
   // rebuilds so that its memory is reused).
   std::vector<std::uint32_t> previous_first_, previous_second_, previous_start_;
-  std::vector<ContactHistory> previous_history_;
+  PairHistories previous_history_;
   std::vector<std::vector<WallContact>> thread_wall_buffers_;  // per-thread scratch of the force loop
   std::vector<std::vector<WallLoad>> thread_wall_loads_;
   /// Near-wall mask, rebuilt with the list: walls that cannot move (static_wall_, the first 32) are searched

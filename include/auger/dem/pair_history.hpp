@@ -1,0 +1,136 @@
+#pragma once
+// Contact histories of the neighbour list's pairs, stored hot/cold: the fields every Mindlin or JKR contact reads
+// and writes each step (40 bytes) in one array, the fields only the EPSD rolling spring and Mindlin–Deresiewicz
+// use (72 bytes) in a second one that exists only when a model needs it.
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "auger/dem/contact_model.hpp"
+
+namespace auger::dem {
+
+/// What a Mindlin (and JKR) pair carries from step to step.
+struct PairHistoryHot {
+  Vec3 tangential_spring_m;
+  double contact_radius_m = 0.0;
+  std::uint32_t touching = 0;
+  std::uint32_t tangential_stage = 0;
+};
+/// What only `rolling = epsd` and `tangential = mindlin_deresiewicz` carry.
+struct PairHistoryCold {
+  Vec3 rolling_spring_torque_nm;
+  Vec3 turning_load_n;
+  Vec3 second_turning_load_n;
+};
+static_assert(sizeof(PairHistoryHot) == 40 && sizeof(PairHistoryCold) == 72, "packed without padding");
+
+/// True when `choice` reads or writes a field of PairHistoryCold.
+inline bool needs_cold_history(const ContactModelChoice& choice) noexcept {
+  return choice.rolling == RollingLaw::epsd || choice.tangential == TangentialLaw::mindlin_deresiewicz;
+}
+
+/// The histories of a pair list, one entry per pair. Without the cold part (set_cold(false)) its fields read as
+/// zero and writes to them are dropped: only a model that needs_cold_history uses them.
+class PairHistories {
+ public:
+  std::size_t size() const noexcept { return hot_.size(); }
+  bool has_cold() const noexcept { return has_cold_; }
+  /// Adds (zero) or drops the cold part, keeping the hot one.
+  void set_cold(bool with_cold) {
+    if (with_cold == has_cold_) return;
+    has_cold_ = with_cold;
+    if (with_cold) {
+      cold_.resize(hot_.size());
+    } else {
+      cold_.clear();
+      cold_.shrink_to_fit();
+    }
+  }
+  /// New size; entries past the old size are empty, the others unchanged. Capacity grows with 1/8 headroom:
+  /// the pair count changes a little from one rebuild to the next, and an exact-fit reallocation each time
+  /// would copy the array and fault in fresh pages (above glibc's mmap threshold on a 100k bed, measured).
+  void resize(std::size_t pairs) {
+    grow(hot_, pairs);
+    if (has_cold_) grow(cold_, pairs);
+  }
+  void clear() noexcept {
+    hot_.clear();
+    cold_.clear();
+  }
+  void swap(PairHistories& other) noexcept {
+    hot_.swap(other.hot_);
+    cold_.swap(other.cold_);
+    std::swap(has_cold_, other.has_cold_);
+  }
+
+  /// The whole history of pair k (cold fields zero without the cold part).
+  ContactHistory get(std::size_t k) const noexcept {
+    ContactHistory h;
+    const PairHistoryHot& hot = hot_[k];
+    h.tangential_spring_m = hot.tangential_spring_m;
+    h.contact_radius_m = hot.contact_radius_m;
+    h.touching = hot.touching;
+    h.tangential_stage = hot.tangential_stage;
+    if (has_cold_) {
+      const PairHistoryCold& cold = cold_[k];
+      h.rolling_spring_torque_nm = cold.rolling_spring_torque_nm;
+      h.turning_load_n = cold.turning_load_n;
+      h.second_turning_load_n = cold.second_turning_load_n;
+    }
+    return h;
+  }
+  void set(std::size_t k, const ContactHistory& h) noexcept {
+    PairHistoryHot& hot = hot_[k];
+    hot.tangential_spring_m = h.tangential_spring_m;
+    hot.contact_radius_m = h.contact_radius_m;
+    hot.touching = h.touching;
+    hot.tangential_stage = h.tangential_stage;
+    if (has_cold_) {
+      PairHistoryCold& cold = cold_[k];
+      cold.rolling_spring_torque_nm = h.rolling_spring_torque_nm;
+      cold.turning_load_n = h.turning_load_n;
+      cold.second_turning_load_n = h.second_turning_load_n;
+    }
+  }
+  /// history_is_empty(get(k)), reading only what is stored.
+  bool empty_at(std::size_t k) const noexcept {
+    const PairHistoryHot& hot = hot_[k];
+    if (hot.touching != 0 || hot.tangential_stage != 0 || norm2(hot.tangential_spring_m) != 0.0) return false;
+    if (!has_cold_) return true;
+    const PairHistoryCold& cold = cold_[k];
+    return norm2(cold.rolling_spring_torque_nm) == 0.0 && norm2(cold.turning_load_n) == 0.0 &&
+           norm2(cold.second_turning_load_n) == 0.0;
+  }
+  void reset(std::size_t k) noexcept {
+    hot_[k] = PairHistoryHot{};
+    if (has_cold_) cold_[k] = PairHistoryCold{};
+  }
+  /// Entry k := entry q of `from` (cold fields zero where `from` has none).
+  void copy(std::size_t k, const PairHistories& from, std::size_t q) noexcept {
+    hot_[k] = from.hot_[q];
+    if (has_cold_) cold_[k] = from.has_cold_ ? from.cold_[q] : PairHistoryCold{};
+  }
+  /// Every entry empty.
+  void reset_all() {
+    std::fill(hot_.begin(), hot_.end(), PairHistoryHot{});
+    std::fill(cold_.begin(), cold_.end(), PairHistoryCold{});
+  }
+  /// The hot part, for the batch kernels' gather and scatter.
+  PairHistoryHot* hot() noexcept { return hot_.data(); }
+  const PairHistoryHot* hot() const noexcept { return hot_.data(); }
+
+ private:
+  template <class T>
+  static void grow(std::vector<T>& array, std::size_t size) {
+    if (array.capacity() < size) array.reserve(size + size / 8);
+    array.resize(size);
+  }
+  std::vector<PairHistoryHot> hot_;
+  std::vector<PairHistoryCold> cold_;  // empty unless has_cold_
+  bool has_cold_ = false;
+};
+
+}  // namespace auger::dem
