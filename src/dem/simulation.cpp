@@ -540,7 +540,10 @@ void Simulation::build_force_blocks(std::size_t blocks) {
     for (std::size_t t = 1; t < blocks; ++t) {
       const double target = cost[n] * static_cast<double>(t) / static_cast<double>(blocks);
       const auto it = std::lower_bound(cost.begin(), cost.end(), target);
-      start[t] = std::max(start[t - 1], std::min(n, static_cast<std::size_t>(it - cost.begin())));
+      // On a multiple of the wall-load chunk: every chunk is summed by one block (see wall_load_chunk).
+      const std::size_t at = static_cast<std::size_t>(it - cost.begin());
+      const std::size_t rounded = (at + wall_load_chunk / 2) / wall_load_chunk * wall_load_chunk;
+      start[t] = std::max(start[t - 1], std::min(n, rounded));
     }
     b.particle_start.swap(start);
   }
@@ -642,6 +645,9 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
   const ForceBlocks& blocks = blocks_;
   const std::size_t block_count = blocks.blocks;
   double* block_seconds = block_seconds_.data();  // sized by build_force_blocks
+  const std::size_t chunk_count = (n + wall_load_chunk - 1) / wall_load_chunk;
+  chunk_wall_loads_.resize(chunk_count * wall_count);
+  WallLoad* chunk_loads = chunk_wall_loads_.data();
   std::exception_ptr wall_error;  // an exception must not leave an OpenMP region: keep the first, rethrow after
   std::size_t active = 0, pair_active = 0, overflows = 0;
   bool finite = true;
@@ -754,8 +760,6 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     double memo_batch_cbrt_r_eff = 0.0;
     detail::PairBatch batch;  // ~17 kB of this thread's stack, filled per run of pairs
     std::vector<WallContact>& buffer = thread_wall_buffers_[thread];
-    std::vector<WallLoad>& local_loads = thread_wall_loads_[thread];
-    std::fill(local_loads.begin(), local_loads.end(), WallLoad{});
     // Phase 1: the cross pairs of all blocks, split evenly over the team (the last block has none of its own:
     // split by block, its thread would wait at the barrier while the others evaluate theirs). Each pair's
     // result goes to its own record, so who evaluates it does not change any sum.
@@ -780,6 +784,10 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
         force[i] = g * mass[i];
         torque[i] = Vec3{};
       }
+      // The wall loads of this block's chunks (it owns them whole: its bounds are multiples of the chunk, or n;
+      // an empty block owns none).
+      if (wall_count > 0 && begin < end) std::fill(chunk_loads + begin / wall_load_chunk * wall_count,
+                chunk_loads + (end + wall_load_chunk - 1) / wall_load_chunk * wall_count, WallLoad{});
       for (std::size_t c = blocks.incoming_start[b]; c < blocks.incoming_start[b + 1]; ++c) {
         const std::size_t k = blocks.incoming[c];
         if (!active_of[k]) continue;
@@ -933,6 +941,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       }
       if (wall_count > 0) {
         auto walls_of = [&](std::size_t i) {
+          WallLoad* local_loads = chunk_loads + i / wall_load_chunk * wall_count;
           std::uint32_t* keys = &wall_slot_key_[i * wall_slots];
           ContactHistory* slots = &wall_slot_history_[i * wall_slots];
           const std::uint32_t mask = masks_valid ? search_mask[i] : ~0U;
@@ -1026,11 +1035,12 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     }
   }
   if (wall_error) std::rethrow_exception(wall_error);
-  // Wall loads summed in thread order (deterministic for a fixed thread count).
-  for (std::size_t t = 0; t < thread_wall_loads_.size(); ++t) {
+  // Wall loads: the chunks' sums in chunk order, each chunk summed in particle order by one thread, so that
+  // the totals depend neither on the thread count nor on the (measured, varying) block bounds.
+  for (std::size_t c = 0; c < chunk_count; ++c) {
     for (std::size_t wi = 0; wi < wall_count; ++wi) {
-      wall_loads_[wi].force_n += thread_wall_loads_[t][wi].force_n;
-      wall_loads_[wi].torque_about_origin_nm += thread_wall_loads_[t][wi].torque_about_origin_nm;
+      wall_loads_[wi].force_n += chunk_loads[c * wall_count + wi].force_n;
+      wall_loads_[wi].torque_about_origin_nm += chunk_loads[c * wall_count + wi].torque_about_origin_nm;
     }
   }
   wall_slot_overflows_ += overflows;
@@ -1056,10 +1066,8 @@ bool Simulation::compute_forces(double history_dt_s, bool kick_half_step) {
   for (auto& load : wall_loads_) load = WallLoad{};
   wall_spin_.resize(wall_count);
   for (std::size_t wi = 0; wi < wall_count; ++wi) wall_spin_[wi] = walls_[wi]->angular_velocity_rad_s();
-  // Per-thread scratch, allocated once (not per step or contact); stale loads of unused threads are zeroed.
+  // Per-thread scratch, allocated once (not per step or contact).
   if (thread_wall_buffers_.size() < blocks) thread_wall_buffers_.resize(blocks);
-  if (thread_wall_loads_.size() < blocks) thread_wall_loads_.resize(blocks);
-  for (auto& loads : thread_wall_loads_) loads.assign(wall_count, WallLoad{});
   bool cohesive = false;
   for (const PairModel& model : pair_models_) cohesive = cohesive || model.cohesive();
   const bool rolling = settings_.model.rolling != RollingLaw::none;

@@ -487,8 +487,8 @@ TEST(Runaway, SphereOutrunningTheContactDetectionStopsWithADiagnosis) {
 
 TEST(Parallel, ThreadedRunMatchesSerialRunExactly) {
   // Every particle sums its pair forces in list order whatever the block partition of the threaded force pass
-  // (simulation.hpp, ForceBlocks), so the result must not depend on the thread count: positions must agree
-  // bit for bit (periodic x, y; cohesive, rolling, walls).
+  // (simulation.hpp, ForceBlocks), so the result must not depend on the thread count: positions and the
+  // floor's load must agree bit for bit (periodic x, y; cohesive, rolling, walls).
   auto run = [](std::size_t threshold) {
     SimulationSettings s;
     const double w = 0.012;
@@ -534,6 +534,12 @@ TEST(Parallel, ThreadedRunMatchesSerialRunExactly) {
     for (std::size_t k = 0; k < by_id_serial.size(); ++k) {
       EXPECT_EQ(by_id_serial[k], by_id_threaded[k]) << "id " << k << ", " << threads << " threads";
     }
+    // The floor's load too: summed per chunk of particles in chunk order, whatever the (measured) blocks.
+    ASSERT_EQ(serial->wall_loads().size(), 1u);
+    EXPECT_GT(norm(serial->wall_loads()[0].force_n), 0.0);
+    EXPECT_EQ(serial->wall_loads()[0].force_n, threaded->wall_loads()[0].force_n) << threads << " threads";
+    EXPECT_EQ(serial->wall_loads()[0].torque_about_origin_nm, threaded->wall_loads()[0].torque_about_origin_nm)
+        << threads << " threads";
   }
   set_dem_threads(default_threads);
 }

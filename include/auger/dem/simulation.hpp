@@ -217,7 +217,11 @@ class Simulation {
   std::vector<std::uint32_t> previous_first_, previous_second_, previous_start_;
   PairHistories previous_history_;
   std::vector<std::vector<WallContact>> thread_wall_buffers_;  // per-thread scratch of the force loop
-  std::vector<std::vector<WallLoad>> thread_wall_loads_;
+  /// Wall loads per chunk of wall_load_chunk particles (chunk-major, then wall) of the last pass. The force
+  /// blocks' bounds are multiples of the chunk, so one thread sums a chunk, in particle order, and the chunks
+  /// are added in order: the wall loads do not depend on the thread count or on the measured block bounds.
+  static constexpr std::size_t wall_load_chunk = 16;
+  std::vector<WallLoad> chunk_wall_loads_;
   /// Near-wall mask, rebuilt with the list: walls that cannot move (static_wall_, the first 32) are searched
   /// for particle i only where bit w of wall_search_mask_[i] is set, i.e. where the wall lay within
   /// R + range + skin of the centre at the list build (a centre moves less than skin/2 before the next one).
