@@ -603,7 +603,8 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
   const int* material = particles_.material.data();
   // Captured by pointer: the lambdas below capture by value.
   PairHistories* const histories = &pair_history_;
-  PairHistoryHot* const hot_of = pair_history_.hot();
+  Vec3* const spring_of = pair_history_.springs();
+  PairContactState* const state_of = pair_history_.states();
   PairOutput* output = pair_output_.data();
   unsigned char* active_of = pair_active_.data();
   const PairModel* models = pair_models_.data();
@@ -852,13 +853,13 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             batch.wjx[q] = w[j].x;
             batch.wjy[q] = w[j].y;
             batch.wjz[q] = w[j].z;
-            const PairHistoryHot& history = hot_of[k];
-            batch.spring_x[q] = history.tangential_spring_m.x;
-            batch.spring_y[q] = history.tangential_spring_m.y;
-            batch.spring_z[q] = history.tangential_spring_m.z;
+            const Vec3& spring = spring_of[k];
+            batch.spring_x[q] = spring.x;
+            batch.spring_y[q] = spring.y;
+            batch.spring_z[q] = spring.z;
             if constexpr (Cohesive) {
-              batch.history_touching[q] = history.touching;
-              batch.contact_radius[q] = history.contact_radius_m;
+              batch.history_touching[q] = state_of[k].touching;
+              batch.contact_radius[q] = state_of[k].contact_radius_m;
               // R*^{1/3}, one cube root per distinct (r_i, r_j, m_i, m_j) in a row (R* as evaluate_pair forms it).
               if (radius[i] != memo_radius_i || radius[j] != memo_radius_j || mass[i] != memo_mass_i ||
                   mass[j] != memo_mass_j) {
@@ -899,11 +900,10 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             }
             active_of[k] = 1;
             ++pair_active;
-            PairHistoryHot& history = hot_of[k];
-            history.tangential_spring_m = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
+            spring_of[k] = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
             if constexpr (Cohesive) {
-              history.touching = 1;
-              history.contact_radius_m = batch.contact_radius[s];
+              state_of[k].touching = 1;
+              state_of[k].contact_radius_m = batch.contact_radius[s];
             }
             PairOutput result;
             result.force_n = Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};

@@ -1,7 +1,9 @@
 #pragma once
-// Contact histories of the neighbour list's pairs, stored hot/cold: the fields every Mindlin or JKR contact reads
-// and writes each step (40 bytes) in one array, the fields only the EPSD rolling spring and Mindlin–Deresiewicz
-// use (72 bytes) in a second one that exists only when a model needs it.
+// Contact histories of the neighbour list's pairs, stored by use: the Mindlin spring that every contact reads and
+// writes each step (24 bytes), the contact state JKR and Mindlin–Deresiewicz add (16 bytes), and the fields only
+// the EPSD rolling spring and Mindlin–Deresiewicz use (72 bytes, the cold part), each in its own array; the cold
+// array exists only when a model needs it. A Hertz–Mindlin pass moves 24 bytes per touching pair, JKR 40 (the
+// whole ContactHistory is 112).
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
@@ -12,9 +14,9 @@
 
 namespace auger::dem {
 
-/// What a Mindlin (and JKR) pair carries from step to step.
-struct PairHistoryHot {
-  Vec3 tangential_spring_m;
+/// What JKR (touching, the contact radius as warm start) and Mindlin–Deresiewicz (a_old, the branch) add to the
+/// spring.
+struct PairContactState {
   double contact_radius_m = 0.0;
   std::uint32_t touching = 0;
   std::uint32_t tangential_stage = 0;
@@ -25,7 +27,7 @@ struct PairHistoryCold {
   Vec3 turning_load_n;
   Vec3 second_turning_load_n;
 };
-static_assert(sizeof(PairHistoryHot) == 40 && sizeof(PairHistoryCold) == 72, "packed without padding");
+static_assert(sizeof(PairContactState) == 16 && sizeof(PairHistoryCold) == 72, "packed without padding");
 
 /// True when `choice` reads or writes a field of PairHistoryCold.
 inline bool needs_cold_history(const ContactModelChoice& choice) noexcept {
@@ -36,14 +38,14 @@ inline bool needs_cold_history(const ContactModelChoice& choice) noexcept {
 /// zero and writes to them are dropped: only a model that needs_cold_history uses them.
 class PairHistories {
  public:
-  std::size_t size() const noexcept { return hot_.size(); }
+  std::size_t size() const noexcept { return spring_.size(); }
   bool has_cold() const noexcept { return has_cold_; }
-  /// Adds (zero) or drops the cold part, keeping the hot one.
+  /// Adds (zero) or drops the cold part, keeping the springs and states.
   void set_cold(bool with_cold) {
     if (with_cold == has_cold_) return;
     has_cold_ = with_cold;
     if (with_cold) {
-      cold_.resize(hot_.size());
+      cold_.resize(spring_.size());
     } else {
       cold_.clear();
       cold_.shrink_to_fit();
@@ -53,15 +55,18 @@ class PairHistories {
   /// the pair count changes a little from one rebuild to the next, and an exact-fit reallocation each time
   /// would copy the array and fault in fresh pages (above glibc's mmap threshold on a 100k bed, measured).
   void resize(std::size_t pairs) {
-    grow(hot_, pairs);
+    grow(spring_, pairs);
+    grow(state_, pairs);
     if (has_cold_) grow(cold_, pairs);
   }
   void clear() noexcept {
-    hot_.clear();
+    spring_.clear();
+    state_.clear();
     cold_.clear();
   }
   void swap(PairHistories& other) noexcept {
-    hot_.swap(other.hot_);
+    spring_.swap(other.spring_);
+    state_.swap(other.state_);
     cold_.swap(other.cold_);
     std::swap(has_cold_, other.has_cold_);
   }
@@ -69,11 +74,11 @@ class PairHistories {
   /// The whole history of pair k (cold fields zero without the cold part).
   ContactHistory get(std::size_t k) const noexcept {
     ContactHistory h;
-    const PairHistoryHot& hot = hot_[k];
-    h.tangential_spring_m = hot.tangential_spring_m;
-    h.contact_radius_m = hot.contact_radius_m;
-    h.touching = hot.touching;
-    h.tangential_stage = hot.tangential_stage;
+    const PairContactState& state = state_[k];
+    h.tangential_spring_m = spring_[k];
+    h.contact_radius_m = state.contact_radius_m;
+    h.touching = state.touching;
+    h.tangential_stage = state.tangential_stage;
     if (has_cold_) {
       const PairHistoryCold& cold = cold_[k];
       h.rolling_spring_torque_nm = cold.rolling_spring_torque_nm;
@@ -83,11 +88,11 @@ class PairHistories {
     return h;
   }
   void set(std::size_t k, const ContactHistory& h) noexcept {
-    PairHistoryHot& hot = hot_[k];
-    hot.tangential_spring_m = h.tangential_spring_m;
-    hot.contact_radius_m = h.contact_radius_m;
-    hot.touching = h.touching;
-    hot.tangential_stage = h.tangential_stage;
+    PairContactState& state = state_[k];
+    spring_[k] = h.tangential_spring_m;
+    state.contact_radius_m = h.contact_radius_m;
+    state.touching = h.touching;
+    state.tangential_stage = h.tangential_stage;
     if (has_cold_) {
       PairHistoryCold& cold = cold_[k];
       cold.rolling_spring_torque_nm = h.rolling_spring_torque_nm;
@@ -97,30 +102,33 @@ class PairHistories {
   }
   /// history_is_empty(get(k)), reading only what is stored.
   bool empty_at(std::size_t k) const noexcept {
-    const PairHistoryHot& hot = hot_[k];
-    if (hot.touching != 0 || hot.tangential_stage != 0 || norm2(hot.tangential_spring_m) != 0.0) return false;
+    const PairContactState& state = state_[k];
+    if (state.touching != 0 || state.tangential_stage != 0 || norm2(spring_[k]) != 0.0) return false;
     if (!has_cold_) return true;
     const PairHistoryCold& cold = cold_[k];
     return norm2(cold.rolling_spring_torque_nm) == 0.0 && norm2(cold.turning_load_n) == 0.0 &&
            norm2(cold.second_turning_load_n) == 0.0;
   }
   void reset(std::size_t k) noexcept {
-    hot_[k] = PairHistoryHot{};
+    spring_[k] = Vec3{};
+    state_[k] = PairContactState{};
     if (has_cold_) cold_[k] = PairHistoryCold{};
   }
   /// Entry k := entry q of `from` (cold fields zero where `from` has none).
   void copy(std::size_t k, const PairHistories& from, std::size_t q) noexcept {
-    hot_[k] = from.hot_[q];
+    spring_[k] = from.spring_[q];
+    state_[k] = from.state_[q];
     if (has_cold_) cold_[k] = from.has_cold_ ? from.cold_[q] : PairHistoryCold{};
   }
   /// Every entry empty.
   void reset_all() {
-    std::fill(hot_.begin(), hot_.end(), PairHistoryHot{});
+    std::fill(spring_.begin(), spring_.end(), Vec3{});
+    std::fill(state_.begin(), state_.end(), PairContactState{});
     std::fill(cold_.begin(), cold_.end(), PairHistoryCold{});
   }
-  /// The hot part, for the batch kernels' gather and scatter.
-  PairHistoryHot* hot() noexcept { return hot_.data(); }
-  const PairHistoryHot* hot() const noexcept { return hot_.data(); }
+  /// The springs and the contact states, for the batch kernels' gather and scatter.
+  Vec3* springs() noexcept { return spring_.data(); }
+  PairContactState* states() noexcept { return state_.data(); }
 
  private:
   template <class T>
@@ -128,7 +136,8 @@ class PairHistories {
     if (array.capacity() < size) array.reserve(size + size / 8);
     array.resize(size);
   }
-  std::vector<PairHistoryHot> hot_;
+  std::vector<Vec3> spring_;
+  std::vector<PairContactState> state_;
   std::vector<PairHistoryCold> cold_;  // empty unless has_cold_
   bool has_cold_ = false;
 };
