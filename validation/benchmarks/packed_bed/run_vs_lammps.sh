@@ -106,6 +106,9 @@ run_lammps() {  # size model ranks log
 run_auger() {  # size model threads json
   local bed=(--settled-cache "$scratch/auger-cache")
   if [[ "$auger_bed" == lammps ]]; then bed=(--lammps-data "$scratch/data/settled_$1.data"); fi
+  # Threads bound one per core, as mpirun binds LAMMPS's ranks (`mpirun --report-bindings`: rank r on core r);
+  # unbound, the 2-thread throughput of the same binary varied by 15 % from one half hour to the next (docs).
+  OMP_PROC_BIND=close OMP_PLACES=cores \
   "$auger" bench packed-bed --particles "$(particles_of "$1")" --model "$2" --threads "$3" --steps "$steps" \
       --relax-steps 1000 "${bed[@]}" --format json > "$4" 2> /dev/null
   local wall cpu
