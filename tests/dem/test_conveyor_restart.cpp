@@ -34,7 +34,9 @@ namespace {
 fs::path scratch(const std::string& name) {
   const auto* test = ::testing::UnitTest::GetInstance()->current_test_info();
   const std::string owner = test != nullptr ? std::string(test->name()) + "_" : std::string();
-  auto d = fs::temp_directory_path() / ("auger_conveyor_restart_" + owner + name);
+  // The process id too: two builds testing on one machine at once must not share (and clobber) a directory.
+  auto d = fs::temp_directory_path() /
+           ("auger_conveyor_restart_" + owner + name + "_" + std::to_string(static_cast<long>(::getpid())));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
