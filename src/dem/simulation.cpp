@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "auger/core/error.hpp"
+#include "auger/core/vector_growth.hpp"
 #include "auger/dem/pair_batch.hpp"
 
 #ifdef _OPENMP
@@ -26,14 +27,6 @@ namespace {
 // The history helpers live beside ContactHistory (contact_model.hpp) so every field is covered in one place.
 inline bool is_default(const ContactHistory& h) { return history_is_empty(h); }
 
-// Resizes a per-pair array, growing its capacity with 1/8 headroom: the pair count changes a little from one
-// rebuild to the next, and an exact-fit reallocation each time would copy the array and fault in fresh pages
-// (the 40 MB history array of a 100k bed is above glibc's mmap threshold: ~90 ms per rebuild, measured).
-template <class T>
-void resize_keeping_memory(std::vector<T>& array, std::size_t size) {
-  if (array.capacity() < size) array.reserve(size + size / 8);
-  array.resize(size);
-}
 inline ContactHistory flipped(const ContactHistory& h) { return reversed_orientation(h); }
 
 std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
@@ -341,8 +334,8 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
       }
     }
   }
-  resize_keeping_memory(pair_output_, pairs);  // valid where pair_active_ says so
-  resize_keeping_memory(pair_active_, pairs);
+  resize_with_headroom(pair_output_, pairs);  // valid where pair_active_ says so
+  resize_with_headroom(pair_active_, pairs);
   std::fill(pair_active_.begin(), pair_active_.end(), static_cast<unsigned char>(0));
   ++list_version_;
   build_wall_masks();

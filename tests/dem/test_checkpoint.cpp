@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <unistd.h>
 
 #include "auger/core/error.hpp"
 #include "auger/dem/simulation.hpp"
@@ -46,7 +47,7 @@ std::unique_ptr<Simulation> make_case(bool with_particles, TangentialLaw tangent
 }
 
 std::string temp_path(const char* name) {
-  return (std::filesystem::temp_directory_path() / (std::string("auger_dem_") + name)).string();
+  return (std::filesystem::temp_directory_path() / (std::string("auger_dem_") + name + "_" + std::to_string(::getpid()))).string();
 }
 
 }  // namespace

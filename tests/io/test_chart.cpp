@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <unistd.h>
 
 #include "auger/core/error.hpp"
 #include "auger/io/atomic_file.hpp"
@@ -12,10 +13,20 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path out_dir() {
-  auto d = fs::temp_directory_path() / "auger_chart_test";
+  auto d = fs::temp_directory_path() / ("auger_chart_test_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
+// The charts of this process go when its tests end (the directory name carries the pid).
+class RemoveChartDirectory : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(out_dir(), ec);
+  }
+};
+[[maybe_unused]] ::testing::Environment* const remove_chart_directory =
+    ::testing::AddGlobalTestEnvironment(new RemoveChartDirectory);
 // A PNG starts with the 8-byte signature 89 50 4E 47 0D 0A 1A 0A and has an IHDR chunk with width and height.
 void expect_png(const fs::path& p, int w, int h) {
   const std::string data = read_file(p);

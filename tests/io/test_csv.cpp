@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <unistd.h>
 
 #include "auger/core/error.hpp"
 #include "auger/io/atomic_file.hpp"
@@ -123,7 +124,7 @@ TEST(Csv, WriterRoundTripsFullPrecision) {
 }
 
 TEST(AtomicFile, WritesWholeFileAndLeavesNoTemporaries) {
-  const auto dir = std::filesystem::temp_directory_path() / "auger_atomic_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("auger_atomic_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   write_file_atomic(dir / "sub" / "f.txt", "hello");
   EXPECT_EQ(read_file(dir / "sub" / "f.txt"), "hello");

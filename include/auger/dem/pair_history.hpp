@@ -10,6 +10,7 @@
 #include <utility>
 #include <vector>
 
+#include "auger/core/vector_growth.hpp"
 #include "auger/dem/contact_model.hpp"
 
 namespace auger::dem {
@@ -51,13 +52,12 @@ class PairHistories {
       cold_.shrink_to_fit();
     }
   }
-  /// New size; entries past the old size are empty, the others unchanged. Capacity grows with 1/8 headroom:
-  /// the pair count changes a little from one rebuild to the next, and an exact-fit reallocation each time
-  /// would copy the array and fault in fresh pages (above glibc's mmap threshold on a 100k bed, measured).
+  /// New size; entries past the old size are empty, the others unchanged (capacity grows with headroom:
+  /// auger::resize_with_headroom).
   void resize(std::size_t pairs) {
-    grow(spring_, pairs);
-    grow(state_, pairs);
-    if (has_cold_) grow(cold_, pairs);
+    resize_with_headroom(spring_, pairs);
+    resize_with_headroom(state_, pairs);
+    if (has_cold_) resize_with_headroom(cold_, pairs);
   }
   void clear() noexcept {
     spring_.clear();
@@ -131,11 +131,6 @@ class PairHistories {
   PairContactState* states() noexcept { return state_.data(); }
 
  private:
-  template <class T>
-  static void grow(std::vector<T>& array, std::size_t size) {
-    if (array.capacity() < size) array.reserve(size + size / 8);
-    array.resize(size);
-  }
   std::vector<Vec3> spring_;
   std::vector<PairContactState> state_;
   std::vector<PairHistoryCold> cold_;  // empty unless has_cold_
