@@ -754,17 +754,118 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     double memo_batch_cbrt_r_eff = 0.0;
     detail::PairBatch batch;  // ~17 kB of this thread's stack, filled per run of pairs
     std::vector<WallContact>& buffer = thread_wall_buffers_[thread];
+    constexpr std::size_t kLanes = detail::PairBatch::kLanes;
+    std::uint32_t pair_of[kLanes], contributing[kLanes], apart[kLanes];
+    // The batch kernels on the pairs pair_of[0, m): their inputs gathered into `batch`, then evaluated.
+    auto gather_and_evaluate = [&](std::size_t m) AUGER_DEM_LAMBDA_INLINE {
+      for (std::size_t q = 0; q < m; ++q) {
+        const std::size_t k = pair_of[q];
+        const std::uint32_t i = first[k], j = second[k];
+        batch.radius_i[q] = radius[i];
+        batch.radius_j[q] = radius[j];
+        batch.mass_i[q] = mass[i];
+        batch.mass_j[q] = mass[j];
+        const Vec3 dv = v[i] - v[j];
+        batch.dvx[q] = dv.x;
+        batch.dvy[q] = dv.y;
+        batch.dvz[q] = dv.z;
+        batch.wix[q] = w[i].x;
+        batch.wiy[q] = w[i].y;
+        batch.wiz[q] = w[i].z;
+        batch.wjx[q] = w[j].x;
+        batch.wjy[q] = w[j].y;
+        batch.wjz[q] = w[j].z;
+        const Vec3& spring = spring_of[k];
+        batch.spring_x[q] = spring.x;
+        batch.spring_y[q] = spring.y;
+        batch.spring_z[q] = spring.z;
+        if constexpr (Cohesive) {
+          batch.history_touching[q] = state_of[k].touching;
+          batch.contact_radius[q] = state_of[k].contact_radius_m;
+          // R*^{1/3}, one cube root per distinct (r_i, r_j, m_i, m_j) in a row (R* as evaluate_pair forms it).
+          if (radius[i] != memo_radius_i || radius[j] != memo_radius_j || mass[i] != memo_mass_i ||
+              mass[j] != memo_mass_j) {
+            memo_radius_i = radius[i];
+            memo_radius_j = radius[j];
+            memo_mass_i = mass[i];
+            memo_mass_j = mass[j];
+            const double contact_distance = radius[i] + radius[j];
+            const double radius_product = radius[i] * radius[j];
+            const double mass_sum = mass[i] + mass[j];
+            const double inverse_all = 1.0 / (radius_product * contact_distance * mass_sum);
+            memo_batch_cbrt_r_eff = std::cbrt(radius_product * radius_product * mass_sum * inverse_all);
+          }
+          batch.cbrt_r_eff[q] = memo_batch_cbrt_r_eff;
+        }
+      }
+      if constexpr (Cohesive) {
+        detail::evaluate_jkr_mindlin_batch(batch_constants, batch, m);
+      } else {
+        detail::evaluate_hertz_mindlin_batch(batch_constants, batch, m);
+      }
+    };
     // Phase 1: the cross pairs of all blocks, split evenly over the team (the last block has none of its own:
     // split by block, its thread would wait at the barrier while the others evaluate theirs). Each pair's
     // result goes to its own record, so who evaluates it does not change any sum.
     if (block_count > 1) {
       const std::size_t cross_total = blocks.cross_start[block_count];
       const std::size_t cross_begin = cross_total * thread / team, cross_end = cross_total * (thread + 1) / team;
-      for (std::size_t c = cross_begin; c < cross_end; ++c) {
-        const std::size_t k = blocks.cross[c];
-        const bool touching = evaluate_pair(k, first[k], second[k], output[k], memo_r_eff, memo_cbrt_r_eff);
-        active_of[k] = touching ? 1 : 0;
-        pair_active += touching ? 1U : 0U;
+      if (batched) {
+        // The batch kernels as for the own pairs below (pass 1 without a data-dependent branch), each result
+        // stored in the pair's record.
+        for (std::size_t c0 = cross_begin; c0 < cross_end; c0 += kLanes) {
+          const std::size_t c1 = std::min(c0 + kLanes, cross_end);
+          std::size_t m = 0, apart_count = 0;
+          for (std::size_t c = c0; c < c1; ++c) {
+            const std::uint32_t k = blocks.cross[c];
+            const Vec3 d = separation(first[k], second[k]);
+            const double dist2 = norm2(d);
+            const double contact_distance = radius[first[k]] + radius[second[k]];
+            const double reach = Cohesive ? contact_distance + range : contact_distance;
+            const bool within = !(dist2 >= reach * reach);  // NaN counts as near (the finite check catches it)
+            const bool near = within & (dist2 != 0.0);
+            batch.dx[m] = d.x;
+            batch.dy[m] = d.y;
+            batch.dz[m] = d.z;
+            batch.dist2[m] = dist2;
+            pair_of[m] = k;
+            m += near ? 1 : 0;
+            apart[apart_count] = k;
+            const bool may_hold_history = !inactive_histories_empty | (active_of[k] != 0);
+            apart_count += ((!near) & may_hold_history) ? 1 : 0;
+          }
+          for (std::size_t q = 0; q < apart_count; ++q) {
+            const std::size_t k = apart[q];
+            active_of[k] = 0;
+            if (!histories->empty_at(k)) histories->reset(k);
+          }
+          gather_and_evaluate(m);
+          for (std::size_t s = 0; s < m; ++s) {
+            const std::size_t k = pair_of[s];
+            if (batch.state[s] != detail::lane_contact) {
+              active_of[k] = 0;
+              if (batch.state[s] == detail::lane_separated) histories->reset(k);
+              continue;
+            }
+            active_of[k] = 1;
+            ++pair_active;
+            spring_of[k] = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
+            if constexpr (Cohesive) {
+              state_of[k].touching = 1;
+              state_of[k].contact_radius_m = batch.contact_radius[s];
+            }
+            output[k].force_n = Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
+            output[k].torque_first_nm = Vec3{batch.tix[s], batch.tiy[s], batch.tiz[s]};
+            output[k].torque_second_nm = Vec3{batch.tjx[s], batch.tjy[s], batch.tjz[s]};
+          }
+        }
+      } else {
+        for (std::size_t c = cross_begin; c < cross_end; ++c) {
+          const std::size_t k = blocks.cross[c];
+          const bool touching = evaluate_pair(k, first[k], second[k], output[k], memo_r_eff, memo_cbrt_r_eff);
+          active_of[k] = touching ? 1 : 0;
+          pair_active += touching ? 1U : 0U;
+        }
       }
 #pragma omp barrier
     }
@@ -794,8 +895,6 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
         // reach (the others lose their history), the kernel evaluates them several at once (pair_batch.cpp,
         // the same bits as evaluate_pair), pass 2 stores and adds in pair order, so every sum adds the same
         // terms in the same order as the scalar loop below.
-        constexpr std::size_t kLanes = detail::PairBatch::kLanes;
-        std::uint32_t pair_of[kLanes], contributing[kLanes], apart[kLanes];
         const std::size_t pair_end = blocks.pair_start[b + 1];
         for (std::size_t k0 = blocks.pair_start[b]; k0 < pair_end; k0 += kLanes) {
           const std::size_t k1 = std::min(k0 + kLanes, pair_end);
@@ -829,51 +928,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             active_of[k] = 0;
             if (!histories->empty_at(k)) histories->reset(k);
           }
-          for (std::size_t q = 0; q < m; ++q) {
-            const std::size_t k = pair_of[q];
-            const std::uint32_t i = first[k], j = second[k];
-            batch.radius_i[q] = radius[i];
-            batch.radius_j[q] = radius[j];
-            batch.mass_i[q] = mass[i];
-            batch.mass_j[q] = mass[j];
-            const Vec3 dv = v[i] - v[j];
-            batch.dvx[q] = dv.x;
-            batch.dvy[q] = dv.y;
-            batch.dvz[q] = dv.z;
-            batch.wix[q] = w[i].x;
-            batch.wiy[q] = w[i].y;
-            batch.wiz[q] = w[i].z;
-            batch.wjx[q] = w[j].x;
-            batch.wjy[q] = w[j].y;
-            batch.wjz[q] = w[j].z;
-            const Vec3& spring = spring_of[k];
-            batch.spring_x[q] = spring.x;
-            batch.spring_y[q] = spring.y;
-            batch.spring_z[q] = spring.z;
-            if constexpr (Cohesive) {
-              batch.history_touching[q] = state_of[k].touching;
-              batch.contact_radius[q] = state_of[k].contact_radius_m;
-              // R*^{1/3}, one cube root per distinct (r_i, r_j, m_i, m_j) in a row (R* as evaluate_pair forms it).
-              if (radius[i] != memo_radius_i || radius[j] != memo_radius_j || mass[i] != memo_mass_i ||
-                  mass[j] != memo_mass_j) {
-                memo_radius_i = radius[i];
-                memo_radius_j = radius[j];
-                memo_mass_i = mass[i];
-                memo_mass_j = mass[j];
-                const double contact_distance = radius[i] + radius[j];
-                const double radius_product = radius[i] * radius[j];
-                const double mass_sum = mass[i] + mass[j];
-                const double inverse_all = 1.0 / (radius_product * contact_distance * mass_sum);
-                memo_batch_cbrt_r_eff = std::cbrt(radius_product * radius_product * mass_sum * inverse_all);
-              }
-              batch.cbrt_r_eff[q] = memo_batch_cbrt_r_eff;
-            }
-          }
-          if constexpr (Cohesive) {
-            detail::evaluate_jkr_mindlin_batch(batch_constants, batch, m);
-          } else {
-            detail::evaluate_hertz_mindlin_batch(batch_constants, batch, m);
-          }
+          gather_and_evaluate(m);
           // Pass 2 in pair order: an active cross pair adds its stored record, a near own pair its lane (the
           // lanes are the near own pairs in pair order).
           std::size_t lane = 0;

@@ -345,6 +345,22 @@ TEST(PairBatch, BatchedForcePassMatchesTheScalarForcePassExactly) {
             << "particle " << i << ", " << threads << " threads, jkr " << jkr;
         EXPECT_EQ(a.angular_velocity_rad_s[i], b.angular_velocity_rad_s[i]) << "particle " << i;
       }
+      // The histories too (a separated pair's spring reset, the JKR state), pair by pair of persistent ids.
+      std::size_t listed = 0;
+      for (std::uint32_t id_a = 0; id_a < a.size(); ++id_a) {
+        for (std::uint32_t id_b = id_a + 1; id_b < a.size(); ++id_b) {
+          const auto ha = batched->pair_history(id_a, id_b);
+          const auto hb = scalar->pair_history(id_a, id_b);
+          ASSERT_EQ(ha.has_value(), hb.has_value()) << "pair " << id_a << "-" << id_b;
+          if (!ha) continue;
+          ++listed;
+          EXPECT_EQ(ha->tangential_spring_m, hb->tangential_spring_m) << "pair " << id_a << "-" << id_b << ", "
+                                                                    << threads << " threads, jkr " << jkr;
+          EXPECT_EQ(ha->touching, hb->touching) << "pair " << id_a << "-" << id_b;
+          EXPECT_EQ(ha->contact_radius_m, hb->contact_radius_m) << "pair " << id_a << "-" << id_b;
+        }
+      }
+      EXPECT_EQ(listed, batched->pair_count());
     }
   }
   set_dem_threads(default_threads);
