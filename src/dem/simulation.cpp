@@ -579,7 +579,7 @@ void Simulation::build_force_blocks(std::size_t blocks) {
 }
 
 template <bool Cohesive, bool Rolling>
-std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, bool& all_finite) {
+std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, bool drift_next, bool& all_finite) {
   // Instantiated per normal law (cohesive or not) and rolling (any or none), chosen once per evaluation: the
   // slot choice is shared by all pairs, so nothing in the loop switches on it.
   const std::size_t n = particles_.size();
@@ -617,6 +617,14 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       batched ? detail::batch_constants(models[0], history_dt_s) : detail::BatchConstants{};
   const double dt = history_dt_s;  // spring increments v·dt (0 when re-evaluating the same instant)
   const double half = 0.5 * dt_;
+  // The next step's drift (drift_next): the same operations as step()'s drift loop, per block.
+  Vec3* const drifted_x = particles_.position_m.data();
+  const double drift_dt = dt_;
+  const Vec3* reference = list_.reference_positions().data();
+  const bool have_reference = list_.reference_positions().size() == n;
+  const double runaway_factor2 = kMaxStepOverRadius * kMaxStepOverRadius / (drift_dt * drift_dt);
+  double drift_max_displacement2 = 0.0;
+  bool drift_runaway = false;
   const double range = particle_range_m_;
   const Vec3 g = settings_.gravity_m_s2;
   // Minimum image by one conditional shift per periodic axis: between rebuilds positions are unwrapped by at
@@ -647,7 +655,8 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
   bool finite = true;
   const int region_threads = static_cast<int>(block_count);
 #pragma omp parallel num_threads(region_threads) if (region_threads > 1) \
-    reduction(+ : active, pair_active, overflows) reduction(&& : finite)
+    reduction(+ : active, pair_active, overflows) reduction(&& : finite) \
+    reduction(max : drift_max_displacement2) reduction(|| : drift_runaway)
   {
 #ifdef _OPENMP
     const std::size_t thread = static_cast<std::size_t>(omp_get_thread_num());
@@ -1070,11 +1079,29 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
           if (!wall_error) wall_error = std::current_exception();
         }
       }
-      if (kick_half_step) {
+      if (kick_half_step && !drift_next) {
         for (std::size_t i = begin; i < end; ++i) {
           v[i] += force[i] * (half / mass[i]);
           w[i] += torque[i] * (half / inertia[i]);
           finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
+        }
+      } else if (kick_half_step) {
+        // This step's second half kick, then the next step's first half kick and drift. No other thread reads
+        // this block's particles any more in this pass (own pairs, incoming records and walls are the block's).
+        // The two half kicks share their quotients (the same bits as two divisions each).
+        for (std::size_t i = begin; i < end; ++i) {
+          const double kick_v = half / mass[i], kick_w = half / inertia[i];
+          const Vec3 f = force[i], t = torque[i];
+          v[i] += f * kick_v;
+          w[i] += t * kick_w;
+          finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
+          v[i] += f * kick_v;
+          w[i] += t * kick_w;
+          drifted_x[i] += v[i] * drift_dt;
+          drift_runaway = drift_runaway || norm2(v[i]) > runaway_factor2 * radius[i] * radius[i];
+          if (have_reference) {
+            drift_max_displacement2 = std::max(drift_max_displacement2, norm2(drifted_x[i] - reference[i]));
+          }
         }
       }
 #ifdef _OPENMP
@@ -1092,12 +1119,15 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     }
   }
   wall_slot_overflows_ += overflows;
+  next_drift_done_ = kick_half_step && drift_next;
+  next_drift_max_displacement2_ = drift_max_displacement2;
+  next_drift_runaway_ = drift_runaway;
   all_finite = finite;
   active_pair_contacts_ = pair_active;
   return active + pair_active;
 }
 
-bool Simulation::compute_forces(double history_dt_s, bool kick_half_step) {
+bool Simulation::compute_forces(double history_dt_s, bool kick_half_step, bool drift_next) {
   for (auto& wall : walls_) wall->set_time(time_);
   const std::size_t n = particles_.size();
 #ifdef _OPENMP
@@ -1122,18 +1152,20 @@ bool Simulation::compute_forces(double history_dt_s, bool kick_half_step) {
   bool finite = true;
   std::size_t active = 0;
   if (cohesive) {
-    active = rolling ? force_pass<true, true>(history_dt_s, kick_half_step, finite)
-                     : force_pass<true, false>(history_dt_s, kick_half_step, finite);
+    active = rolling ? force_pass<true, true>(history_dt_s, kick_half_step, drift_next, finite)
+                     : force_pass<true, false>(history_dt_s, kick_half_step, drift_next, finite);
   } else {
-    active = rolling ? force_pass<false, true>(history_dt_s, kick_half_step, finite)
-                     : force_pass<false, false>(history_dt_s, kick_half_step, finite);
+    active = rolling ? force_pass<false, true>(history_dt_s, kick_half_step, drift_next, finite)
+                     : force_pass<false, false>(history_dt_s, kick_half_step, drift_next, finite);
   }
   active_contacts_ = active;
   inactive_history_empty_version_ = cohesive ? static_cast<std::size_t>(-1) : list_version_;
   return finite;
 }
 
-void Simulation::step() {
+void Simulation::step() { advance(false); }
+
+void Simulation::advance(bool drift_next) {
   if (!initialized_) initialize();
   const std::size_t n = particles_.size();
   const double half = 0.5 * dt_;
@@ -1156,14 +1188,20 @@ void Simulation::step() {
   const double runaway_factor2 = kMaxStepOverRadius * kMaxStepOverRadius / (dt * dt);
   double max_displacement2 = 0.0;
   bool runaway = false;
+  if (next_drift_done_) {  // the last force pass made this drift (run_steps)
+    next_drift_done_ = false;
+    max_displacement2 = next_drift_max_displacement2_;
+    runaway = next_drift_runaway_;
+  } else {
 #pragma omp parallel for schedule(static) reduction(max : max_displacement2) reduction(|| : runaway) if (n >= parallel_threshold)
-  for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
-    const std::size_t i = static_cast<std::size_t>(ii);
-    v[i] += f[i] * (half / m[i]);
-    w[i] += t[i] * (half / inertia[i]);
-    x[i] += v[i] * dt;
-    runaway = runaway || norm2(v[i]) > runaway_factor2 * radius[i] * radius[i];
-    if (have_reference) max_displacement2 = std::max(max_displacement2, norm2(x[i] - reference[i]));
+    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
+      const std::size_t i = static_cast<std::size_t>(ii);
+      v[i] += f[i] * (half / m[i]);
+      w[i] += t[i] * (half / inertia[i]);
+      x[i] += v[i] * dt;
+      runaway = runaway || norm2(v[i]) > runaway_factor2 * radius[i] * radius[i];
+      if (have_reference) max_displacement2 = std::max(max_displacement2, norm2(x[i] - reference[i]));
+    }
   }
   time_ += dt_;
   // A sphere that moves more than half its radius in one step outruns the contact detection: it can pass through a
@@ -1181,7 +1219,7 @@ void Simulation::step() {
     force_rebuild_ = false;
     force_sort_ = false;
   }
-  const bool finite = compute_forces(dt_, true);
+  const bool finite = compute_forces(dt_, true, drift_next);
   const std::size_t n_after = particles_.size();  // an outlet rebuild may have removed particles
   if (!finite) {
     // Rare path: name the first particle that blew up (serial scan) and the step.
@@ -1218,7 +1256,12 @@ void Simulation::throw_runaway_particle() const {
 }
 
 void Simulation::run_steps(std::size_t steps) {
-  for (std::size_t s = 0; s < steps; ++s) step();
+  try {
+    for (std::size_t s = 0; s < steps; ++s) advance(s + 1 < steps);
+  } catch (...) {
+    next_drift_done_ = false;  // a failed step leaves no drift pending
+    throw;
+  }
 }
 
 void Simulation::run_until(double time_s) {

@@ -544,6 +544,73 @@ TEST(Parallel, ThreadedRunMatchesSerialRunExactly) {
   set_dem_threads(default_threads);
 }
 
+TEST(Parallel, RunStepsMatchesSingleStepsExactly) {
+  // run_steps makes each step's force pass also begin the next step (first half kick and drift per block):
+  // the same operations in the same order as step() after step(), so the states must agree bit for bit, on
+  // one thread and on several, with list rebuilds between (JKR with EPSD rolling: the scalar loop; Hertz
+  // without rolling: the batch kernels).
+  auto make = [](bool jkr, std::size_t threshold) {
+    SimulationSettings s;
+    const double w = 0.012;
+    s.box = Box{{0, 0, 0}, {w, w, 0.03}, {true, true, false}};
+    if (jkr) {
+      s.model.normal = NormalLaw::jkr;
+      s.model.rolling = RollingLaw::epsd;
+    }
+    s.parallel_threshold = threshold;
+    s.sort_every_rebuilds = 2;
+    InteractionProperties props;
+    props.restitution = 0.4;
+    props.friction = 0.5;
+    if (jkr) {
+      props.rolling_friction = 0.1;
+      props.surface_energy_j_m2 = 0.02;
+    }
+    test_beds::SmallBedSpec bed;
+    bed.nx = bed.ny = 5;
+    bed.layers = 4;
+    bed.spacing_m = 2.4e-3;
+    bed.layer_spacing_m = 2.2e-3;
+    bed.vertical_speed = true;
+    bed.seed = 23;
+    auto sim = test_beds::make_small_bed(s, bed, props);
+    sim->initialize();
+    return sim;
+  };
+  const int default_threads = set_dem_threads(0);
+  for (const bool jkr : {false, true}) {
+    for (const int threads : {1, default_threads, 3}) {
+      set_dem_threads(threads);
+      const std::size_t threshold = threads == 1 ? std::size_t(-1) : 0;
+      const auto single = make(jkr, threshold);
+      const auto batched = make(jkr, threshold);
+      std::size_t steps = 0;
+      for (const std::size_t chunk : {std::size_t(1), std::size_t(0), std::size_t(37), std::size_t(2),
+                                      std::size_t(400), std::size_t(123)}) {
+        batched->run_steps(chunk);
+        for (std::size_t k = 0; k < chunk; ++k) single->step();
+        steps += chunk;
+      }
+      EXPECT_GT(single->neighbor_rebuilds(), 2u) << "jkr " << jkr;
+      EXPECT_EQ(single->neighbor_rebuilds(), batched->neighbor_rebuilds());
+      EXPECT_EQ(single->time_s(), batched->time_s());
+      const auto& a = single->particles();
+      const auto& b = batched->particles();
+      ASSERT_EQ(a.size(), b.size());
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        ASSERT_EQ(a.id[i], b.id[i]);
+        EXPECT_EQ(a.position_m[i], b.position_m[i]) << "particle " << i << ", " << threads << " threads, jkr " << jkr;
+        EXPECT_EQ(a.velocity_m_s[i], b.velocity_m_s[i]) << "particle " << i << ", " << threads << " threads";
+        EXPECT_EQ(a.angular_velocity_rad_s[i], b.angular_velocity_rad_s[i]) << "particle " << i;
+        EXPECT_EQ(a.force_n[i], b.force_n[i]) << "particle " << i;
+      }
+      EXPECT_EQ(single->wall_loads()[0].force_n, batched->wall_loads()[0].force_n);
+      EXPECT_EQ(steps, 563u);
+    }
+  }
+  set_dem_threads(default_threads);
+}
+
 TEST(RollingResistance, NoRollingTorqueFromACoRotatingTube) {
   // A sphere pressed on the inside of a tube spinning with it (ω_sphere = Ω_tube, no slip at the contact) does
   // not roll relative to the wall, so the rolling model must give no torque: ω_rel = ω_i − Ω_wall = 0.

@@ -77,6 +77,8 @@ class Simulation {
   /// One velocity-Verlet step. Throws NumericalError for a non-finite state or a sphere moving more than
   /// kMaxStepOverRadius of its radius in the step.
   void step();
+  /// `steps` steps, the same as calling step() that many times (bit for bit), but each step's force pass also
+  /// makes the next step's first half kick and drift while the particles are in cache.
   void run_steps(std::size_t steps);
   /// Steps until the time is within half a step of `time_s`.
   void run_until(double time_s);
@@ -155,7 +157,11 @@ class Simulation {
   /// Force evaluation at the current positions: pair forces, gravity and walls into force_n/torque_nm. With
   /// `kick_half_step` the second half kick of velocity Verlet follows per block (fused). Returns false when a
   /// position or velocity is not finite after the kick (always true without the kick).
-  bool compute_forces(double history_dt_s, bool kick_half_step);
+  /// With `drift_next` (and the kick) each block then also makes the next step's first half kick and drift, and
+  /// the drift's findings wait in next_drift_* for that step (run_steps).
+  bool compute_forces(double history_dt_s, bool kick_half_step, bool drift_next = false);
+  /// One step; with `drift_next` its force pass begins the next one (see run_steps).
+  void advance(bool drift_next);
   std::size_t pair_index(int a, int b) const { return static_cast<std::size_t>(a) * materials_.size() + b; }
   /// Partition of the particles into `blocks` contiguous index ranges for the force pass (see ForceBlocks).
   void build_force_blocks(std::size_t blocks);
@@ -179,7 +185,7 @@ class Simulation {
     Vec3 force_n, torque_first_nm, torque_second_nm;
   };
   template <bool Cohesive, bool Rolling>
-  std::size_t force_pass(double history_dt_s, bool kick_half_step, bool& finite);
+  std::size_t force_pass(double history_dt_s, bool kick_half_step, bool drift_next, bool& finite);
   std::vector<PairOutput> pair_output_;       // parallel to the list's pairs
   std::vector<unsigned char> pair_active_;    // 1: the pair had a force in the last evaluation
   /// The threaded force pass without per-pair buffers and a gather: block b owns the particles
@@ -245,6 +251,11 @@ class Simulation {
   bool initialized_ = false;
   bool force_rebuild_ = false;
   bool force_sort_ = false;
+  /// The last force pass made the next step's first half kick and drift (run_steps); what the drift found:
+  /// the largest squared displacement since the list build and whether a sphere ran away.
+  bool next_drift_done_ = false;
+  double next_drift_max_displacement2_ = 0.0;
+  bool next_drift_runaway_ = false;
 };
 
 }  // namespace auger::dem
