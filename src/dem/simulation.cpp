@@ -914,7 +914,11 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
           for (std::size_t k = k0; k < k1; ++k) {
             const std::uint32_t i = first[k], j = second[k];
             const bool cross = j >= end;  // evaluated in phase 1
-            const Vec3 d = separation(i, j);
+            // A cross pair's second particle belongs to another block, whose thread may already be drifting it
+            // (run_steps): it is not read here (its separation would be discarded anyway: cross pairs are not
+            // near in this pass). `own_j` is j or, for a cross pair, i (separation zero: not near either way).
+            const std::uint32_t own_j = cross ? i : j;
+            const Vec3 d = separation(i, own_j);
             const double dist2 = norm2(d);
             const double contact_distance = radius[i] + radius[j];
             // The scalar loop's rejection (NaN counts as near, to be caught by the finite check): the contact
