@@ -813,6 +813,22 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
         detail::evaluate_hertz_mindlin_batch(batch_constants, batch, m);
       }
     };
+    // Lane s's outcome into pair k's flag and history; true when the pair has a force (counted).
+    auto store_lane = [&](std::size_t s, std::size_t k) AUGER_DEM_LAMBDA_INLINE -> bool {
+      if (batch.state[s] != detail::lane_contact) {
+        active_of[k] = 0;
+        if (batch.state[s] == detail::lane_separated) histories->reset(k);
+        return false;
+      }
+      active_of[k] = 1;
+      ++pair_active;
+      spring_of[k] = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
+      if constexpr (Cohesive) {
+        state_of[k].touching = 1;
+        state_of[k].contact_radius_m = batch.contact_radius[s];
+      }
+      return true;
+    };
     // Phase 1: the cross pairs of all blocks, split evenly over the team (the last block has none of its own:
     // split by block, its thread would wait at the barrier while the others evaluate theirs). Each pair's
     // result goes to its own record, so who evaluates it does not change any sum.
@@ -851,18 +867,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
           gather_and_evaluate(m);
           for (std::size_t s = 0; s < m; ++s) {
             const std::size_t k = pair_of[s];
-            if (batch.state[s] != detail::lane_contact) {
-              active_of[k] = 0;
-              if (batch.state[s] == detail::lane_separated) histories->reset(k);
-              continue;
-            }
-            active_of[k] = 1;
-            ++pair_active;
-            spring_of[k] = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
-            if constexpr (Cohesive) {
-              state_of[k].touching = 1;
-              state_of[k].contact_radius_m = batch.contact_radius[s];
-            }
+            if (!store_lane(s, k)) continue;
             output[k].force_n = Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
             output[k].torque_first_nm = Vec3{batch.tix[s], batch.tiy[s], batch.tiz[s]};
             output[k].torque_second_nm = Vec3{batch.tjx[s], batch.tjy[s], batch.tjz[s]};
@@ -954,18 +959,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
               continue;
             }
             const std::size_t s = lane++;
-            if (batch.state[s] != detail::lane_contact) {
-              active_of[k] = 0;
-              if (batch.state[s] == detail::lane_separated) histories->reset(k);
-              continue;
-            }
-            active_of[k] = 1;
-            ++pair_active;
-            spring_of[k] = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
-            if constexpr (Cohesive) {
-              state_of[k].touching = 1;
-              state_of[k].contact_radius_m = batch.contact_radius[s];
-            }
+            if (!store_lane(s, k)) continue;
             PairOutput result;
             result.force_n = Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
             result.torque_first_nm = Vec3{batch.tix[s], batch.tiy[s], batch.tiz[s]};
