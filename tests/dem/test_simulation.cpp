@@ -584,12 +584,10 @@ TEST(Parallel, RunStepsMatchesSingleStepsExactly) {
       const std::size_t threshold = threads == 1 ? std::size_t(-1) : 0;
       const auto single = make(jkr, threshold);
       const auto batched = make(jkr, threshold);
-      std::size_t steps = 0;
       for (const std::size_t chunk : {std::size_t(1), std::size_t(0), std::size_t(37), std::size_t(2),
                                       std::size_t(400), std::size_t(123)}) {
         batched->run_steps(chunk);
         for (std::size_t k = 0; k < chunk; ++k) single->step();
-        steps += chunk;
       }
       EXPECT_GT(single->neighbor_rebuilds(), 2u) << "jkr " << jkr;
       EXPECT_EQ(single->neighbor_rebuilds(), batched->neighbor_rebuilds());
@@ -605,7 +603,6 @@ TEST(Parallel, RunStepsMatchesSingleStepsExactly) {
         EXPECT_EQ(a.force_n[i], b.force_n[i]) << "particle " << i;
       }
       EXPECT_EQ(single->wall_loads()[0].force_n, batched->wall_loads()[0].force_n);
-      EXPECT_EQ(steps, 563u);
     }
   }
   set_dem_threads(default_threads);
