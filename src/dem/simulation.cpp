@@ -496,13 +496,13 @@ void Simulation::build_force_blocks(std::size_t blocks) {
   b.particles = n;
   // Balance an estimated cost: a listed pair costs 1 (distance test), one that carries a history (it touched
   // at the last evaluation: it will most likely be evaluated in full) 4, a particle 1 (gravity, kick), a
-  // near-wall particle 2 more. Cross pairs (the other particle in a later block) are left out: phase 1 splits
-  // them evenly over the team. Two passes: the cross pairs are those of the first split. (Counting every listed
-  // pair alike, in the settled 100k bed one block had 11 % more touching pairs of its own, and its thread 7 %
-  // more time in the force pass.)
+  // near-wall particle 2 more. A cross pair (the other particle in a later block) is evaluated by both blocks:
+  // it counts for both particles. Two passes: the cross pairs are those of the first split. (Counting every
+  // listed pair alike, in the settled 100k bed one block had 11 % more touching pairs of its own, and its
+  // thread 7 % more time in the force pass.)
   const bool weigh_by_history = pair_history_.size() == pairs;
   // The estimate misses what the measurement sees (the batch kernels change the relative costs; walls, denser
-  // layers): each particle's cost is scaled by a factor that the blocks' measured phase-2 times correct at every
+  // layers): each particle's cost is scaled by a factor that the blocks' measured force-phase times correct at every
   // build (correct_balance_factors).
   const bool measured = old_particles == n && old_blocks == blocks && blocks > 1 && balance_factor_.size() == n &&
                         block_seconds_.size() == blocks && b.particle_start.size() == blocks + 1;
@@ -512,18 +512,20 @@ void Simulation::build_force_blocks(std::size_t blocks) {
     balance_factor_.assign(n, 1.0);
   }
   block_seconds_.assign(blocks, 0.0);
-  std::vector<double> cost(n + 1, 0.0);
+  std::vector<double> cost(n + 1, 0.0), incoming_cost(n, 0.0);
   b.particle_start.assign(blocks + 1, n);
   b.particle_start[0] = 0;
   for (int pass = 0; pass < (blocks > 1 ? 2 : 1); ++pass) {
     std::size_t k = 0, near = 0, block = 0;
+    std::fill(incoming_cost.begin(), incoming_cost.end(), 0.0);
     for (std::size_t i = 0; i < n; ++i) {
       while (block + 1 < blocks && i >= b.particle_start[block + 1]) ++block;
       const std::size_t block_end = pass == 0 ? n : b.particle_start[block + 1];
-      double c = 1.0;
+      double c = 1.0 + incoming_cost[i];
       for (; k < pairs && first[k] == i; ++k) {
-        if (second[k] >= block_end) continue;  // cross pair (second pass)
-        c += weigh_by_history && !pair_history_.empty_at(k) ? 4.0 : 1.0;
+        const double pair_cost = weigh_by_history && !pair_history_.empty_at(k) ? 4.0 : 1.0;
+        c += pair_cost;
+        if (second[k] >= block_end) incoming_cost[second[k]] += pair_cost;  // cross pair (second pass)
       }
       if (near < near_wall_particles_.size() && near_wall_particles_[near] == i) { c += 2.0; ++near; }
       cost[i + 1] = cost[i] + c * balance_factor_[i];
@@ -556,19 +558,13 @@ void Simulation::build_force_blocks(std::size_t blocks) {
     while (t + 1 < blocks && i >= b.particle_start[t + 1]) ++t;
     return t;
   };
-  b.cross.clear();
-  b.cross_start.assign(blocks + 1, 0);
   std::vector<std::vector<std::uint32_t>> incoming(blocks);
   for (std::size_t t = 0; t < blocks; ++t) {
-    b.cross_start[t] = b.cross.size();
     const std::size_t end = b.particle_start[t + 1];
     for (std::size_t k = b.pair_start[t]; k < b.pair_start[t + 1]; ++k) {
-      if (second[k] < end) continue;
-      b.cross.push_back(static_cast<std::uint32_t>(k));
-      incoming[block_of(second[k])].push_back(static_cast<std::uint32_t>(k));
+      if (second[k] >= end) incoming[block_of(second[k])].push_back(static_cast<std::uint32_t>(k));
     }
   }
-  b.cross_start[blocks] = b.cross.size();
   b.incoming.clear();
   b.incoming_start.assign(blocks + 1, 0);
   for (std::size_t t = 0; t < blocks; ++t) {
@@ -576,6 +572,19 @@ void Simulation::build_force_blocks(std::size_t blocks) {
     b.incoming.insert(b.incoming.end(), incoming[t].begin(), incoming[t].end());  // pair order within a block
   }
   b.incoming_start[blocks] = b.incoming.size();
+  // The incoming cross pairs' own copies of their histories, from the list's (the two are then updated alike).
+  const bool have_histories = pair_history_.size() == pairs && pair_active_.size() == pairs;
+  b.incoming_history.set_cold(pair_history_.has_cold());
+  b.incoming_history.resize(b.incoming.size());
+  b.incoming_active.assign(b.incoming.size(), 0);
+  for (std::size_t c = 0; c < b.incoming.size(); ++c) {
+    if (have_histories) {
+      b.incoming_history.copy(c, pair_history_, b.incoming[c]);
+      b.incoming_active[c] = pair_active_[b.incoming[c]];
+    } else {
+      b.incoming_history.reset(c);
+    }
+  }
 }
 
 template <bool Cohesive, bool Rolling>
@@ -596,15 +605,27 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
   const int* material = particles_.material.data();
   // Captured by pointer: the lambdas below capture by value.
   PairHistories* const histories = &pair_history_;
-  Vec3* const spring_of = pair_history_.springs();
-  PairContactState* const state_of = pair_history_.states();
   PairOutput* output = pair_output_.data();
   unsigned char* active_of = pair_active_.data();
+  // The incoming cross pairs' copies of their histories (see ForceBlocks::incoming_history).
+  const std::uint32_t* incoming = blocks_.incoming.data();
+  PairHistories* const incoming_histories = &blocks_.incoming_history;
+  unsigned char* const incoming_active = blocks_.incoming_active.data();
+  // A history array and its flags, for the batch kernels' gather and scatter.
+  struct HistoryStore {
+    PairHistories* histories;
+    Vec3* springs;
+    PairContactState* states;
+    unsigned char* active;
+  };
+  const HistoryStore own_store{histories, histories->springs(), histories->states(), active_of};
+  const HistoryStore incoming_store{incoming_histories, incoming_histories->springs(), incoming_histories->states(),
+                                    incoming_active};
   const PairModel* models = pair_models_.data();
   const std::size_t material_count = materials_.size();
   const bool single_model = material_count == 1;
   const bool need_rolling_inertia = Rolling && settings_.model.rolling == RollingLaw::epsd;
-  // Own pairs' results are stored only for remove_particles (cross pairs always: phase 2 reads them).
+  // Pairs' results are stored only for remove_particles.
   const bool keep_outputs = settings_.keep_pair_forces;
   // One Hertz– or JKR–Mindlin model for all pairs, no rolling: the own pairs of a block go through the batch
   // kernels (pair_batch.hpp).
@@ -678,12 +699,14 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       shift(d.z, 2);
       return d;
     };
-    // One pair: its force on the first particle and the torques on both into `result`, the history updated.
+    // One pair: its force on the first particle and the torques on both into `result`, its history (entry k of
+    // `store`) updated.
     // Returns false (history reset where needed) when the pair exerts no force. `memo_*`: R*^{1/3} of the last
     // JKR contact of this thread, one cube root per distinct R* (one in a monodisperse bed). Defined inside the
     // parallel region and capturing by value, so that the array pointers stay in registers instead of being
     // reloaded through the shared variables after every store.
-    auto evaluate_pair = [=](std::size_t k, std::uint32_t i, std::uint32_t j, PairOutput& result, double& memo_r_eff,
+    auto evaluate_pair = [=](PairHistories* store, std::size_t k, std::uint32_t i, std::uint32_t j,
+                             PairOutput& result, double& memo_r_eff,
                              double& memo_cbrt_r_eff) AUGER_DEM_LAMBDA_INLINE -> bool {
       const Vec3 d = separation(i, j);
       const double dist2 = norm2(d);
@@ -691,7 +714,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       const double reach = contact_distance + range;
       // Cheap rejection: squared distance first, no square root for pairs that do not touch.
       if (dist2 >= reach * reach || dist2 == 0.0 || (!Cohesive && dist2 >= contact_distance * contact_distance)) {
-        if (!histories->empty_at(k)) histories->reset(k);
+        if (!store->empty_at(k)) store->reset(k);
         return false;
       }
       const double dist = std::sqrt(dist2);
@@ -737,9 +760,9 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       const PairModel& model =
           single_model ? models[0] : models[static_cast<std::size_t>(material[i]) * material_count + material[j]];
       ContactForce out;
-      ContactHistory history = histories->get(k);
+      ContactHistory history = store->get(k);
       const bool touching = evaluate_contact(model, kin, dt, history, out);
-      histories->set(k, history);
+      store->set(k, history);
       if (!touching) return false;
       const Vec3 lever_torque = cross(kin.normal, out.tangential_force_n);
       result.force_n = out.force_n;
@@ -764,9 +787,10 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     detail::PairBatch batch;  // ~17 kB of this thread's stack, filled per run of pairs
     std::vector<WallContact>& buffer = thread_wall_buffers_[thread];
     constexpr std::size_t kLanes = detail::PairBatch::kLanes;
-    std::uint32_t pair_of[kLanes], contributing[kLanes], apart[kLanes];
-    // The batch kernels on the pairs pair_of[0, m): their inputs gathered into `batch`, then evaluated.
-    auto gather_and_evaluate = [&](std::size_t m) AUGER_DEM_LAMBDA_INLINE {
+    std::uint32_t pair_of[kLanes], slot_of[kLanes], apart[kLanes];
+    // The batch kernels on the pairs pair_of[0, m): their inputs (the histories from `store`, entries
+    // slot_of[0, m)) gathered into `batch`, then evaluated.
+    auto gather_and_evaluate = [&](std::size_t m, const HistoryStore store) AUGER_DEM_LAMBDA_INLINE {
       for (std::size_t q = 0; q < m; ++q) {
         const std::size_t k = pair_of[q];
         const std::uint32_t i = first[k], j = second[k];
@@ -784,13 +808,14 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
         batch.wjx[q] = w[j].x;
         batch.wjy[q] = w[j].y;
         batch.wjz[q] = w[j].z;
-        const Vec3& spring = spring_of[k];
+        const std::size_t slot = slot_of[q];
+        const Vec3& spring = store.springs[slot];
         batch.spring_x[q] = spring.x;
         batch.spring_y[q] = spring.y;
         batch.spring_z[q] = spring.z;
         if constexpr (Cohesive) {
-          batch.history_touching[q] = state_of[k].touching;
-          batch.contact_radius[q] = state_of[k].contact_radius_m;
+          batch.history_touching[q] = store.states[slot].touching;
+          batch.contact_radius[q] = store.states[slot].contact_radius_m;
           // R*^{1/3}, one cube root per distinct (r_i, r_j, m_i, m_j) in a row (R* as evaluate_pair forms it).
           if (radius[i] != memo_radius_i || radius[j] != memo_radius_j || mass[i] != memo_mass_i ||
               mass[j] != memo_mass_j) {
@@ -813,77 +838,64 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
         detail::evaluate_hertz_mindlin_batch(batch_constants, batch, m);
       }
     };
-    // Lane s's outcome into pair k's flag and history; true when the pair has a force (counted).
-    auto store_lane = [&](std::size_t s, std::size_t k) AUGER_DEM_LAMBDA_INLINE -> bool {
+    // Lane s's outcome into entry `slot` of `store` (flag and history); true when the pair has a force.
+    auto store_lane = [&](std::size_t s, std::size_t slot, const HistoryStore store) AUGER_DEM_LAMBDA_INLINE -> bool {
       if (batch.state[s] != detail::lane_contact) {
-        active_of[k] = 0;
-        if (batch.state[s] == detail::lane_separated) histories->reset(k);
+        store.active[slot] = 0;
+        if (batch.state[s] == detail::lane_separated) store.histories->reset(slot);
         return false;
       }
-      active_of[k] = 1;
-      ++pair_active;
-      spring_of[k] = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
+      store.active[slot] = 1;
+      store.springs[slot] = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
       if constexpr (Cohesive) {
-        state_of[k].touching = 1;
-        state_of[k].contact_radius_m = batch.contact_radius[s];
+        store.states[slot].touching = 1;
+        store.states[slot].contact_radius_m = batch.contact_radius[s];
       }
       return true;
     };
-    // Phase 1: the cross pairs of all blocks, split evenly over the team (the last block has none of its own:
-    // split by block, its thread would wait at the barrier while the others evaluate theirs). Each pair's
-    // result goes to its own record, so who evaluates it does not change any sum.
-    if (block_count > 1) {
-      const std::size_t cross_total = blocks.cross_start[block_count];
-      const std::size_t cross_begin = cross_total * thread / team, cross_end = cross_total * (thread + 1) / team;
-      if (batched) {
-        // The batch kernels as for the own pairs below (pass 1 without a data-dependent branch), each result
-        // stored in the pair's record.
-        for (std::size_t c0 = cross_begin; c0 < cross_end; c0 += kLanes) {
-          const std::size_t c1 = std::min(c0 + kLanes, cross_end);
-          std::size_t m = 0, apart_count = 0;
-          for (std::size_t c = c0; c < c1; ++c) {
-            const std::uint32_t k = blocks.cross[c];
-            const Vec3 d = separation(first[k], second[k]);
-            const double dist2 = norm2(d);
-            const double contact_distance = radius[first[k]] + radius[second[k]];
-            const double reach = Cohesive ? contact_distance + range : contact_distance;
-            const bool within = !(dist2 >= reach * reach);  // NaN counts as near (the finite check catches it)
-            const bool near = within & (dist2 != 0.0);
-            batch.dx[m] = d.x;
-            batch.dy[m] = d.y;
-            batch.dz[m] = d.z;
-            batch.dist2[m] = dist2;
-            pair_of[m] = k;
-            m += near ? 1 : 0;
-            apart[apart_count] = k;
-            const bool may_hold_history = !inactive_histories_empty | (active_of[k] != 0);
-            apart_count += ((!near) & may_hold_history) ? 1 : 0;
-          }
-          for (std::size_t q = 0; q < apart_count; ++q) {
-            const std::size_t k = apart[q];
-            active_of[k] = 0;
-            if (!histories->empty_at(k)) histories->reset(k);
-          }
-          gather_and_evaluate(m);
-          for (std::size_t s = 0; s < m; ++s) {
-            const std::size_t k = pair_of[s];
-            if (!store_lane(s, k)) continue;
-            output[k].force_n = Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
-            output[k].torque_first_nm = Vec3{batch.tix[s], batch.tiy[s], batch.tiz[s]};
-            output[k].torque_second_nm = Vec3{batch.tjx[s], batch.tjy[s], batch.tjz[s]};
-          }
-        }
-      } else {
-        for (std::size_t c = cross_begin; c < cross_end; ++c) {
-          const std::size_t k = blocks.cross[c];
-          const bool touching = evaluate_pair(k, first[k], second[k], output[k], memo_r_eff, memo_cbrt_r_eff);
-          active_of[k] = touching ? 1 : 0;
-          pair_active += touching ? 1U : 0U;
-        }
+    // Pass 1 of a run of pairs, without a data-dependent branch (the distance test is unpredictable): pair
+    // pair_index[q] (q itself when null), history entry q of `store`, q in [q0, q1), goes to the batch when near
+    // (within the contact distance for Hertz, the break-off reach for JKR; NaN counts as near, to be caught by
+    // the finite check), to `apart` when out of reach and it may hold a history; returns the lanes, `apart_count`
+    // set. (The arrays by value, so that their pointers stay in registers across the stores to the flags.)
+    auto select_near = [&batch, &pair_of, &slot_of, &apart, first, second, radius, range, inactive_histories_empty,
+                        separation](std::size_t q0, std::size_t q1, const std::uint32_t* pair_index,
+                                    const HistoryStore store, std::size_t& apart_count) AUGER_DEM_LAMBDA_INLINE
+        -> std::size_t {
+      std::size_t m = 0;
+      apart_count = 0;
+      for (std::size_t q = q0; q < q1; ++q) {
+        const std::uint32_t k = pair_index != nullptr ? pair_index[q] : static_cast<std::uint32_t>(q);
+        const auto slot = static_cast<std::uint32_t>(q);
+        const std::uint32_t i = first[k], j = second[k];
+        const Vec3 d = separation(i, j);
+        const double dist2 = norm2(d);
+        const double contact_distance = radius[i] + radius[j];
+        const double reach = Cohesive ? contact_distance + range : contact_distance;
+        const bool near = (!(dist2 >= reach * reach)) & (dist2 != 0.0);
+        batch.dx[m] = d.x;
+        batch.dy[m] = d.y;
+        batch.dz[m] = d.z;
+        batch.dist2[m] = dist2;
+        pair_of[m] = k;
+        slot_of[m] = slot;
+        m += near ? 1 : 0;
+        apart[apart_count] = slot;
+        const bool may_hold_history = (!inactive_histories_empty) | (store.active[slot] != 0);  // no branch
+        apart_count += ((!near) & may_hold_history) ? 1 : 0;
       }
-#pragma omp barrier
-    }
-    // Phase 2: per block, gravity, incoming cross pairs, own pairs (pair order), walls, the half kick.
+      for (std::size_t q = 0; q < apart_count; ++q) {
+        const std::size_t slot = apart[q];
+        store.active[slot] = 0;
+        if (!store.histories->empty_at(slot)) store.histories->reset(slot);
+      }
+      return m;
+    };
+    // Phase 1, per block: gravity, the incoming cross pairs, the own and outgoing cross pairs (pair order), the
+    // walls. A cross pair (its particles in two blocks) is evaluated by both blocks' threads, each with its own
+    // copy of the history (the first particle's block the list's, the second's ForceBlocks::incoming_history):
+    // the same operations on the same values, so the copies stay equal and no thread writes what another reads
+    // in this phase; each adds the pair's force to its own particle only.
     for (std::size_t b = thread; b < block_count; b += team) {
 #ifdef _OPENMP
       const double started_s = block_count > 1 ? omp_get_wtime() : 0.0;
@@ -897,69 +909,50 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       // an empty block owns none).
       if (wall_count > 0 && begin < end) std::fill(chunk_loads + begin / wall_load_chunk * wall_count,
                 chunk_loads + (end + wall_load_chunk - 1) / wall_load_chunk * wall_count, WallLoad{});
-      for (std::size_t c = blocks.incoming_start[b]; c < blocks.incoming_start[b + 1]; ++c) {
-        const std::size_t k = blocks.incoming[c];
-        if (!active_of[k]) continue;
-        const std::uint32_t j = second[k];
-        force[j] -= output[k].force_n;
-        torque[j] += output[k].torque_second_nm;
+      // Incoming cross pairs first: their first particles lie in earlier blocks, so in the list they come
+      // before every pair of this block (the serial summation order).
+      const std::size_t incoming_begin = blocks.incoming_start[b], incoming_end = blocks.incoming_start[b + 1];
+      if (batched) {
+        for (std::size_t c0 = incoming_begin; c0 < incoming_end; c0 += kLanes) {
+          std::size_t apart_count = 0;
+          const std::size_t m =
+              select_near(c0, std::min(c0 + kLanes, incoming_end), incoming, incoming_store, apart_count);
+          gather_and_evaluate(m, incoming_store);
+          for (std::size_t s = 0; s < m; ++s) {
+            if (!store_lane(s, slot_of[s], incoming_store)) continue;
+            const std::uint32_t j = second[pair_of[s]];
+            force[j] -= Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
+            torque[j] += Vec3{batch.tjx[s], batch.tjy[s], batch.tjz[s]};
+          }
+        }
+      } else {
+        for (std::size_t c = incoming_begin; c < incoming_end; ++c) {
+          const std::size_t k = incoming[c];
+          PairOutput result;
+          const bool touching =
+              evaluate_pair(incoming_histories, c, first[k], second[k], result, memo_r_eff, memo_cbrt_r_eff);
+          incoming_active[c] = touching ? 1 : 0;
+          if (!touching) continue;
+          const std::uint32_t j = second[k];
+          force[j] -= result.force_n;
+          torque[j] += result.torque_second_nm;
+        }
       }
       if (batched) {
-        // Hertz– or JKR–Mindlin: the block's pairs in runs of up to kLanes. Pass 1 finds the own pairs within
-        // reach (the others lose their history), the kernel evaluates them several at once (pair_batch.cpp,
-        // the same bits as evaluate_pair), pass 2 stores and adds in pair order, so every sum adds the same
-        // terms in the same order as the scalar loop below.
+        // Hertz– or JKR–Mindlin: the block's pairs in runs of up to kLanes. Pass 1 (select_near) finds the
+        // pairs within reach (the others lose their history), the kernel evaluates them several at once
+        // (pair_batch.cpp, the same bits as evaluate_pair), pass 2 stores and adds in pair order (the lanes are
+        // the near pairs in pair order), so every sum adds the same terms in the same order as the scalar loop.
         const std::size_t pair_end = blocks.pair_start[b + 1];
         for (std::size_t k0 = blocks.pair_start[b]; k0 < pair_end; k0 += kLanes) {
-          const std::size_t k1 = std::min(k0 + kLanes, pair_end);
-          // Pass 1, without a data-dependent branch (the distance test is unpredictable): the near own pairs
-          // go to the batch, the pairs that add to a sum (near own pairs, active cross pairs) to
-          // `contributing` in pair order, the own pairs out of reach that may hold a history to `apart`.
-          std::size_t m = 0, contributions = 0, apart_count = 0;
-          for (std::size_t k = k0; k < k1; ++k) {
+          std::size_t apart_count = 0;
+          const std::size_t m = select_near(k0, std::min(k0 + kLanes, pair_end), nullptr, own_store, apart_count);
+          gather_and_evaluate(m, own_store);
+          for (std::size_t s = 0; s < m; ++s) {
+            const std::size_t k = pair_of[s];
+            if (!store_lane(s, k, own_store)) continue;
+            ++pair_active;
             const std::uint32_t i = first[k], j = second[k];
-            const bool cross = j >= end;  // evaluated in phase 1
-            // A cross pair's second particle belongs to another block, whose thread may already be drifting it
-            // (run_steps): it is not read here (its separation would be discarded anyway: cross pairs are not
-            // near in this pass). `own_j` is j or, for a cross pair, i (separation zero: not near either way).
-            const std::uint32_t own_j = cross ? i : j;
-            const Vec3 d = separation(i, own_j);
-            const double dist2 = norm2(d);
-            const double contact_distance = radius[i] + radius[j];
-            // The scalar loop's rejection (NaN counts as near, to be caught by the finite check): the contact
-            // distance for Hertz, the break-off reach for JKR.
-            const double reach = Cohesive ? contact_distance + range : contact_distance;
-            const bool near = !cross & !(dist2 >= reach * reach) & (dist2 != 0.0);
-            batch.dx[m] = d.x;
-            batch.dy[m] = d.y;
-            batch.dz[m] = d.z;
-            batch.dist2[m] = dist2;
-            pair_of[m] = static_cast<std::uint32_t>(k);
-            m += near ? 1 : 0;
-            contributing[contributions] = static_cast<std::uint32_t>(k);
-            contributions += (near | (cross & (active_of[k] != 0))) ? 1 : 0;
-            apart[apart_count] = static_cast<std::uint32_t>(k);
-            apart_count += (!cross & !near & (!inactive_histories_empty | (active_of[k] != 0))) ? 1 : 0;
-          }
-          for (std::size_t q = 0; q < apart_count; ++q) {
-            const std::size_t k = apart[q];
-            active_of[k] = 0;
-            if (!histories->empty_at(k)) histories->reset(k);
-          }
-          gather_and_evaluate(m);
-          // Pass 2 in pair order: an active cross pair adds its stored record, a near own pair its lane (the
-          // lanes are the near own pairs in pair order).
-          std::size_t lane = 0;
-          for (std::size_t q = 0; q < contributions; ++q) {
-            const std::size_t k = contributing[q];
-            const std::uint32_t i = first[k], j = second[k];
-            if (j >= end) {
-              force[i] += output[k].force_n;
-              torque[i] += output[k].torque_first_nm;
-              continue;
-            }
-            const std::size_t s = lane++;
-            if (!store_lane(s, k)) continue;
             PairOutput result;
             result.force_n = Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
             result.torque_first_nm = Vec3{batch.tix[s], batch.tiy[s], batch.tiz[s]};
@@ -967,6 +960,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             if (keep_outputs) output[k] = result;
             force[i] += result.force_n;
             torque[i] += result.torque_first_nm;
+            if (j >= end) continue;  // cross pair: its second particle's block adds the rest
             force[j] -= result.force_n;
             torque[j] += result.torque_second_nm;
           }
@@ -974,22 +968,17 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       } else {
         for (std::size_t k = blocks.pair_start[b]; k < blocks.pair_start[b + 1]; ++k) {
           const std::uint32_t i = first[k], j = second[k];
-          if (j >= end) {  // cross pair, evaluated in phase 1
-            if (!active_of[k]) continue;
-            force[i] += output[k].force_n;
-            torque[i] += output[k].torque_first_nm;
-            continue;
-          }
           // Evaluated into a local and stored once (remove_particles reads the record): adding from the stored
           // record would reload what was just written, a store-to-load forwarding stall on every contact.
           PairOutput result;
-          const bool touching = evaluate_pair(k, i, j, result, memo_r_eff, memo_cbrt_r_eff);
+          const bool touching = evaluate_pair(histories, k, i, j, result, memo_r_eff, memo_cbrt_r_eff);
           active_of[k] = touching ? 1 : 0;
           if (!touching) continue;
           ++pair_active;
           if (keep_outputs) output[k] = result;
           force[i] += result.force_n;
           torque[i] += result.torque_first_nm;
+          if (j >= end) continue;  // cross pair: its second particle's block adds the rest
           force[j] -= result.force_n;
           torque[j] += result.torque_second_nm;
         }
@@ -1077,34 +1066,40 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
           if (!wall_error) wall_error = std::current_exception();
         }
       }
-      if (kick_half_step && !drift_next) {
-        for (std::size_t i = begin; i < end; ++i) {
-          v[i] += force[i] * (half / mass[i]);
-          w[i] += torque[i] * (half / inertia[i]);
-          finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
-        }
-      } else if (kick_half_step) {
-        // This step's second half kick, then the next step's first half kick and drift. No other thread reads
-        // this block's particles any more in this pass (own pairs, incoming records and walls are the block's).
-        // The two half kicks share their quotients (the same bits as two divisions each).
-        for (std::size_t i = begin; i < end; ++i) {
-          const double kick_v = half / mass[i], kick_w = half / inertia[i];
-          const Vec3 f = force[i], t = torque[i];
-          v[i] += f * kick_v;
-          w[i] += t * kick_w;
-          finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
-          v[i] += f * kick_v;
-          w[i] += t * kick_w;
-          drifted_x[i] += v[i] * drift_dt;
-          drift_runaway = drift_runaway || norm2(v[i]) > runaway_factor2 * radius[i] * radius[i];
-          if (have_reference) {
-            drift_max_displacement2 = std::max(drift_max_displacement2, norm2(drifted_x[i] - reference[i]));
-          }
-        }
-      }
 #ifdef _OPENMP
       if (block_count > 1) block_seconds[b] += omp_get_wtime() - started_s;  // block b is this thread's alone
 #endif
+    }
+    // Phase 2, per block: the half kick (and the next step's drift). It moves the block's particles, which other
+    // blocks' threads read in phase 1 (their cross pairs): after the barrier no thread reads another block's.
+    if (kick_half_step) {
+#pragma omp barrier
+      for (std::size_t b = thread; b < block_count; b += team) {
+        const std::size_t begin = blocks.particle_start[b], end = blocks.particle_start[b + 1];
+        if (!drift_next) {
+          for (std::size_t i = begin; i < end; ++i) {
+            v[i] += force[i] * (half / mass[i]);
+            w[i] += torque[i] * (half / inertia[i]);
+            finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
+          }
+        } else {
+          // This step's second half kick, then the next step's first half kick and drift. The two half kicks share their quotients (the same bits as two divisions each).
+          for (std::size_t i = begin; i < end; ++i) {
+            const double kick_v = half / mass[i], kick_w = half / inertia[i];
+            const Vec3 f = force[i], t = torque[i];
+            v[i] += f * kick_v;
+            w[i] += t * kick_w;
+            finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
+            v[i] += f * kick_v;
+            w[i] += t * kick_w;
+            drifted_x[i] += v[i] * drift_dt;
+            drift_runaway = drift_runaway || norm2(v[i]) > runaway_factor2 * radius[i] * radius[i];
+            if (have_reference) {
+              drift_max_displacement2 = std::max(drift_max_displacement2, norm2(drifted_x[i] - reference[i]));
+            }
+          }
+        }
+      }
     }
   }
   if (wall_error) std::rethrow_exception(wall_error);

@@ -485,32 +485,49 @@ TEST(Runaway, SphereOutrunningTheContactDetectionStopsWithADiagnosis) {
   }
 }
 
+namespace {
+
+// The small periodic bed of the Parallel tests: 5 x 5 x 4 spheres falling on a floor with pairs across every
+// block boundary of the threaded force pass. JKR with EPSD rolling (the scalar loop, the history's cold part)
+// or Hertz–Mindlin without rolling (the batch kernels).
+std::unique_ptr<Simulation> parallel_test_bed(bool jkr, std::size_t parallel_threshold, unsigned seed,
+                                              int sort_every_rebuilds) {
+  SimulationSettings s;
+  const double w = 0.012;
+  s.box = Box{{0, 0, 0}, {w, w, 0.03}, {true, true, false}};
+  if (jkr) {
+    s.model.normal = NormalLaw::jkr;
+    s.model.rolling = RollingLaw::epsd;
+  }
+  s.parallel_threshold = parallel_threshold;
+  s.sort_every_rebuilds = sort_every_rebuilds;
+  InteractionProperties props;
+  props.restitution = 0.4;
+  props.friction = 0.5;
+  if (jkr) {
+    props.rolling_friction = 0.1;
+    props.surface_energy_j_m2 = 0.02;
+  }
+  test_beds::SmallBedSpec bed;
+  bed.nx = bed.ny = 5;
+  bed.layers = 4;
+  bed.spacing_m = 2.4e-3;
+  bed.layer_spacing_m = 2.2e-3;
+  bed.vertical_speed = true;
+  bed.seed = seed;
+  auto sim = test_beds::make_small_bed(s, bed, props);
+  sim->initialize();
+  return sim;
+}
+
+}  // namespace
+
 TEST(Parallel, ThreadedRunMatchesSerialRunExactly) {
   // Every particle sums its pair forces in list order whatever the block partition of the threaded force pass
   // (simulation.hpp, ForceBlocks), so the result must not depend on the thread count: positions and the
   // floor's load must agree bit for bit (periodic x, y; cohesive, rolling, walls).
   auto run = [](std::size_t threshold) {
-    SimulationSettings s;
-    const double w = 0.012;
-    s.box = Box{{0, 0, 0}, {w, w, 0.03}, {true, true, false}};
-    s.model.normal = NormalLaw::jkr;
-    s.model.rolling = RollingLaw::epsd;
-    s.parallel_threshold = threshold;
-    s.sort_every_rebuilds = 1;
-    InteractionProperties props;
-    props.restitution = 0.4;
-    props.friction = 0.5;
-    props.rolling_friction = 0.1;
-    props.surface_energy_j_m2 = 0.02;
-    test_beds::SmallBedSpec bed;
-    bed.nx = bed.ny = 5;
-    bed.layers = 4;
-    bed.spacing_m = 2.4e-3;
-    bed.layer_spacing_m = 2.2e-3;
-    bed.vertical_speed = true;
-    bed.seed = 11;
-    auto sim = test_beds::make_small_bed(s, bed, props);
-    sim->initialize();
+    auto sim = parallel_test_bed(/*jkr=*/true, threshold, /*seed=*/11, /*sort_every_rebuilds=*/1);
     while (sim->time_s() < 0.015) sim->step();
     return sim;
   };
@@ -549,34 +566,7 @@ TEST(Parallel, RunStepsMatchesSingleStepsExactly) {
   // the same operations in the same order as step() after step(), so the states must agree bit for bit, on
   // one thread and on several, with list rebuilds between (JKR with EPSD rolling: the scalar loop; Hertz
   // without rolling: the batch kernels).
-  auto make = [](bool jkr, std::size_t threshold) {
-    SimulationSettings s;
-    const double w = 0.012;
-    s.box = Box{{0, 0, 0}, {w, w, 0.03}, {true, true, false}};
-    if (jkr) {
-      s.model.normal = NormalLaw::jkr;
-      s.model.rolling = RollingLaw::epsd;
-    }
-    s.parallel_threshold = threshold;
-    s.sort_every_rebuilds = 2;
-    InteractionProperties props;
-    props.restitution = 0.4;
-    props.friction = 0.5;
-    if (jkr) {
-      props.rolling_friction = 0.1;
-      props.surface_energy_j_m2 = 0.02;
-    }
-    test_beds::SmallBedSpec bed;
-    bed.nx = bed.ny = 5;
-    bed.layers = 4;
-    bed.spacing_m = 2.4e-3;
-    bed.layer_spacing_m = 2.2e-3;
-    bed.vertical_speed = true;
-    bed.seed = 23;
-    auto sim = test_beds::make_small_bed(s, bed, props);
-    sim->initialize();
-    return sim;
-  };
+  auto make = [](bool jkr, std::size_t threshold) { return parallel_test_bed(jkr, threshold, 23, 2); };
   const int default_threads = set_dem_threads(0);
   for (const bool jkr : {false, true}) {
     for (const int threads : {1, default_threads, 3}) {
@@ -603,6 +593,43 @@ TEST(Parallel, RunStepsMatchesSingleStepsExactly) {
         EXPECT_EQ(a.force_n[i], b.force_n[i]) << "particle " << i;
       }
       EXPECT_EQ(single->wall_loads()[0].force_n, batched->wall_loads()[0].force_n);
+    }
+  }
+  set_dem_threads(default_threads);
+}
+
+TEST(Parallel, ThreadCountChangedMidRunMatchesSerialRunExactly) {
+  // A cross pair (its particles in two blocks) is evaluated by both blocks, the second with its own copy of the
+  // pair's history, taken from the list's whenever the blocks are built: at a list rebuild and when the thread
+  // count changes between two list builds. A run that changes its thread count every few steps must therefore
+  // agree bit for bit with a serial run (a copy not taken, or taken stale, changes the cross pairs' springs).
+  const int default_threads = set_dem_threads(0);
+  for (const bool jkr : {false, true}) {
+    set_dem_threads(1);
+    const auto serial = parallel_test_bed(jkr, std::size_t(-1), 31, 3);
+    const auto switching = parallel_test_bed(jkr, 0, 31, 3);
+    const int team[] = {2, 3, 1, 4, 2, 3};
+    std::size_t changes = 0;
+    for (std::size_t step = 0; step < 1200; ++step) {
+      if (step % 5 == 0) {
+        set_dem_threads(team[(step / 5) % 6]);
+        ++changes;
+      }
+      switching->step();
+      set_dem_threads(1);
+      serial->step();
+    }
+    EXPECT_GT(serial->neighbor_rebuilds(), 2u) << "jkr " << jkr;
+    // More thread-count changes than list builds: most changes fall between two builds.
+    EXPECT_GT(changes, 2 * switching->neighbor_rebuilds()) << "jkr " << jkr;
+    EXPECT_GT(serial->active_pair_contacts(), 0u);
+    const auto& a = serial->particles();
+    const auto& b = switching->particles();
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      ASSERT_EQ(a.id[i], b.id[i]);
+      EXPECT_EQ(a.position_m[i], b.position_m[i]) << "particle " << i << ", jkr " << jkr;
+      EXPECT_EQ(a.angular_velocity_rad_s[i], b.angular_velocity_rad_s[i]) << "particle " << i << ", jkr " << jkr;
     }
   }
   set_dem_threads(default_threads);

@@ -47,7 +47,7 @@ struct WallLoad {
 
 namespace detail {
 /// The force pass's measured balance: scales the per-particle cost factors of each block [block_start[t],
-/// block_start[t+1]) by its phase-2 time over the blocks' mean, by at most ×1.25 or ×0.8 per call and kept
+/// block_start[t+1]) by its force-phase time over the blocks' mean, by at most ×1.25 or ×0.8 per call and kept
 /// within [1/4, 4]. No change when there is one block, no time measured or the sizes do not match.
 void correct_balance_factors(std::vector<double>& factor, const std::vector<std::size_t>& block_start,
                              const std::vector<double>& block_seconds);
@@ -179,8 +179,8 @@ class Simulation {
   NeighborList list_;
   PairHistories pair_history_;   // parallel to the list's pairs; the cold part when a model needs it
   /// Result of one pair in the last force evaluation: force on the first particle (the second gets −force)
-  /// and the torques on each. Valid where pair_active_ is 1 for pairs that cross a block boundary of the threaded
-  /// force pass, and for all pairs when settings_.keep_pair_forces (remove_particles needs them).
+  /// and the torques on each. Valid where pair_active_ is 1 when settings_.keep_pair_forces (remove_particles
+  /// needs them).
   struct PairOutput {
     Vec3 force_n, torque_first_nm, torque_second_nm;
   };
@@ -190,20 +190,25 @@ class Simulation {
   std::vector<unsigned char> pair_active_;    // 1: the pair had a force in the last evaluation
   /// The threaded force pass without per-pair buffers and a gather: block b owns the particles
   /// [particle_start[b], particle_start[b+1]) and the pairs whose first particle it owns (the list is sorted
-  /// by first). Pairs whose second particle lies in a later block ("cross" pairs) are evaluated before a
-  /// barrier into pair_output_; after it each block adds, per particle, gravity, the incoming cross pairs and
-  /// its own pairs in pair order, then walls: the summation order of every particle is the list order, the
-  /// same for every block count (bit-identical results for any thread count).
+  /// by first). A pair whose second particle lies in a later block (a "cross" pair) is evaluated by both
+  /// blocks, each with its own copy of the history (the list's for the first block, incoming_history for the
+  /// second), and each adds its particle's share. Each block adds, per particle, gravity, the incoming cross
+  /// pairs and its own and outgoing pairs in pair order, then walls: the summation order of every particle is
+  /// the list order, the same for every block count (bit-identical results for any thread count). A barrier
+  /// then separates the forces from the half kick, which moves what other blocks' cross pairs read.
   struct ForceBlocks {
     std::size_t blocks = 0;           ///< 0: not built
     std::size_t list_version = 0;     ///< list_version_ it was built for
     std::size_t particles = 0;
-    std::vector<std::size_t> particle_start, pair_start, cross_start, incoming_start, near_wall_start;
-    std::vector<std::uint32_t> cross;     ///< per block, in pair order: own pairs whose second is in a later block
+    std::vector<std::size_t> particle_start, pair_start, incoming_start, near_wall_start;
     std::vector<std::uint32_t> incoming;  ///< per block, in pair order: cross pairs whose second it owns
+    /// Per entry of `incoming`: the second block's copy of the pair's history and its flag (1: it had a force
+    /// in the last evaluation), copied from the list's when the blocks are built.
+    PairHistories incoming_history;
+    std::vector<unsigned char> incoming_active;
   };
   ForceBlocks blocks_;
-  /// Measured balance (threaded passes): the seconds each block spent in phase 2 since the blocks were built,
+  /// Measured balance (threaded passes): the seconds each block spent on its forces since the blocks were built,
   /// and a per-particle factor on the estimated cost, corrected at every build by the blocks' measured times
   /// (the block boundaries change who evaluates what, never a result: any partition sums in list order).
   std::vector<double> block_seconds_;
