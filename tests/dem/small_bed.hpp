@@ -26,6 +26,19 @@ struct SmallBedSpec {
   unsigned seed = 5;
 };
 
+/// The bed of the threaded force-pass tests: 5 × 5 × 4 spheres (2.4 mm apart, layers 2.2 mm apart, falling with
+/// vertical speeds too) in a 12 mm periodic box, with pairs across every block boundary of the force pass.
+inline SmallBedSpec threaded_test_bed_spec(unsigned seed) {
+  SmallBedSpec bed;
+  bed.nx = bed.ny = 5;
+  bed.layers = 4;
+  bed.spacing_m = 2.4e-3;
+  bed.layer_spacing_m = 2.2e-3;
+  bed.vertical_speed = true;
+  bed.seed = seed;
+  return bed;
+}
+
 /// The spheres added by add_small_bed.
 struct SmallBed {
   std::vector<std::uint32_t> ids;

@@ -305,13 +305,7 @@ TEST(PairBatch, BatchedForcePassMatchesTheScalarForcePassExactly) {
     props.restitution = 0.4;
     props.friction = 0.5;
     if (jkr) props.surface_energy_j_m2 = 0.02;
-    test_beds::SmallBedSpec bed;
-    bed.nx = bed.ny = 5;
-    bed.layers = 4;
-    bed.spacing_m = 2.4e-3;
-    bed.layer_spacing_m = 2.2e-3;
-    bed.vertical_speed = true;
-    bed.seed = 17;
+    const test_beds::SmallBedSpec bed = test_beds::threaded_test_bed_spec(17);
     auto sim = std::make_unique<Simulation>(s);
     const int wall_material = sim->add_material(test_beds::soft_test_material());
     const int particle_material = two_materials ? sim->add_material(test_beds::soft_test_material()) : wall_material;

@@ -508,13 +508,7 @@ std::unique_ptr<Simulation> parallel_test_bed(bool jkr, std::size_t parallel_thr
     props.rolling_friction = 0.1;
     props.surface_energy_j_m2 = 0.02;
   }
-  test_beds::SmallBedSpec bed;
-  bed.nx = bed.ny = 5;
-  bed.layers = 4;
-  bed.spacing_m = 2.4e-3;
-  bed.layer_spacing_m = 2.2e-3;
-  bed.vertical_speed = true;
-  bed.seed = seed;
+  const test_beds::SmallBedSpec bed = test_beds::threaded_test_bed_spec(seed);
   auto sim = test_beds::make_small_bed(s, bed, props);
   sim->initialize();
   return sim;
