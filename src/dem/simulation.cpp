@@ -790,6 +790,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     std::uint32_t pair_of[kLanes], slot_of[kLanes], apart[kLanes];
     // The batch kernels on the pairs pair_of[0, m): their inputs (the histories from `store`, entries
     // slot_of[0, m)) gathered into `batch`, then evaluated.
+    // cppcheck-suppress passedByValue ; by value: its pointers stay in registers
     auto gather_and_evaluate = [&](std::size_t m, const HistoryStore store) AUGER_DEM_LAMBDA_INLINE {
       for (std::size_t q = 0; q < m; ++q) {
         const std::size_t k = pair_of[q];
@@ -839,6 +840,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       }
     };
     // Lane s's outcome into entry `slot` of `store` (flag and history); true when the pair has a force.
+    // cppcheck-suppress passedByValue ; by value: its pointers stay in registers
     auto store_lane = [&](std::size_t s, std::size_t slot, const HistoryStore store) AUGER_DEM_LAMBDA_INLINE -> bool {
       if (batch.state[s] != detail::lane_contact) {
         store.active[slot] = 0;
@@ -860,6 +862,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     // set. (The arrays by value, so that their pointers stay in registers across the stores to the flags.)
     auto select_near = [&batch, &pair_of, &slot_of, &apart, first, second, radius, range, inactive_histories_empty,
                         separation](std::size_t q0, std::size_t q1, const std::uint32_t* pair_index,
+                                    // cppcheck-suppress passedByValue ; by value: its pointers stay in registers
                                     const HistoryStore store, std::size_t& apart_count) AUGER_DEM_LAMBDA_INLINE
         -> std::size_t {
       std::size_t m = 0;
