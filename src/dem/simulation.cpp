@@ -700,12 +700,12 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       return d;
     };
     // One pair: its force on the first particle and the torques on both into `result`, its history (entry k of
-    // `store`) updated.
+    // `pair_histories`) updated.
     // Returns false (history reset where needed) when the pair exerts no force. `memo_*`: R*^{1/3} of the last
     // JKR contact of this thread, one cube root per distinct R* (one in a monodisperse bed). Defined inside the
     // parallel region and capturing by value, so that the array pointers stay in registers instead of being
     // reloaded through the shared variables after every store.
-    auto evaluate_pair = [=](PairHistories* store, std::size_t k, std::uint32_t i, std::uint32_t j,
+    auto evaluate_pair = [=](PairHistories* pair_histories, std::size_t k, std::uint32_t i, std::uint32_t j,
                              PairOutput& result, double& memo_r_eff,
                              double& memo_cbrt_r_eff) AUGER_DEM_LAMBDA_INLINE -> bool {
       const Vec3 d = separation(i, j);
@@ -714,7 +714,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       const double reach = contact_distance + range;
       // Cheap rejection: squared distance first, no square root for pairs that do not touch.
       if (dist2 >= reach * reach || dist2 == 0.0 || (!Cohesive && dist2 >= contact_distance * contact_distance)) {
-        if (!store->empty_at(k)) store->reset(k);
+        if (!pair_histories->empty_at(k)) pair_histories->reset(k);
         return false;
       }
       const double dist = std::sqrt(dist2);
@@ -760,9 +760,9 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       const PairModel& model =
           single_model ? models[0] : models[static_cast<std::size_t>(material[i]) * material_count + material[j]];
       ContactForce out;
-      ContactHistory history = store->get(k);
+      ContactHistory history = pair_histories->get(k);
       const bool touching = evaluate_contact(model, kin, dt, history, out);
-      store->set(k, history);
+      pair_histories->set(k, history);
       if (!touching) return false;
       const Vec3 lever_torque = cross(kin.normal, out.tangential_force_n);
       result.force_n = out.force_n;

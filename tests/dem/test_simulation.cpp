@@ -599,7 +599,6 @@ TEST(Parallel, ThreadCountChangedMidRunMatchesSerialRunExactly) {
   // agree bit for bit with a serial run (a copy not taken, or taken stale, changes the cross pairs' springs).
   const int default_threads = set_dem_threads(0);
   for (const bool jkr : {false, true}) {
-    set_dem_threads(1);
     const auto serial = parallel_test_bed(jkr, std::size_t(-1), 31, 3);
     const auto switching = parallel_test_bed(jkr, 0, 31, 3);
     const int team[] = {2, 3, 1, 4, 2, 3};
@@ -610,8 +609,7 @@ TEST(Parallel, ThreadCountChangedMidRunMatchesSerialRunExactly) {
         ++changes;
       }
       switching->step();
-      set_dem_threads(1);
-      serial->step();
+      serial->step();  // serial whatever the team (parallel_threshold = max)
     }
     EXPECT_GT(serial->neighbor_rebuilds(), 2u) << "jkr " << jkr;
     // More thread-count changes than list builds: most changes fall between two builds.
