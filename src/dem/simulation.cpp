@@ -5,6 +5,7 @@
 #include <cmath>
 #include <exception>
 #include <string>
+#include <type_traits>
 #include <utility>
 
 #include "auger/core/error.hpp"
@@ -28,6 +29,19 @@ namespace {
 inline bool is_default(const ContactHistory& h) { return history_is_empty(h); }
 
 inline ContactHistory flipped(const ContactHistory& h) { return reversed_orientation(h); }
+
+// Asks for the cache line at `p` in a writable state ahead of a store. x86's PREFETCHW, written out because
+// GCC emits __builtin_prefetch(p, 1) as a plain read prefetch (PREFETCHT0) unless built with -mprfchw; a
+// read prefetch does not take a line that another core shares (measured: no gain, docs/benchmarks.md).
+inline void prefetch_for_write(const void* p) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  asm volatile("prefetchw %0" : : "m"(*static_cast<const char*>(p)));
+#elif defined(__GNUC__)
+  __builtin_prefetch(p, 1, 3);
+#else
+  (void)p;
+#endif
+}
 
 std::uint64_t pair_key(std::uint32_t a, std::uint32_t b) {
   const std::uint64_t lo = std::min(a, b), hi = std::max(a, b);
@@ -572,6 +586,25 @@ void Simulation::build_force_blocks(std::size_t blocks) {
     b.incoming.insert(b.incoming.end(), incoming[t].begin(), incoming[t].end());  // pair order within a block
   }
   b.incoming_start[blocks] = b.incoming.size();
+  // The span of each block's particles that other blocks read: the first particles of the incoming pairs (read
+  // by the second's block) and the second particles (read by the first's).
+  b.shared_start.assign(blocks, 0);
+  b.shared_end.assign(blocks, 0);
+  for (std::size_t t = 0; t < blocks; ++t) b.shared_start[t] = b.shared_end[t] = b.particle_start[t];
+  auto widen = [&](std::size_t i) {
+    const std::size_t t = block_of(i);
+    if (b.shared_start[t] == b.shared_end[t]) {
+      b.shared_start[t] = i;
+      b.shared_end[t] = i + 1;
+    } else {
+      b.shared_start[t] = std::min(b.shared_start[t], i);
+      b.shared_end[t] = std::max(b.shared_end[t], i + 1);
+    }
+  };
+  for (const std::uint32_t k : b.incoming) {
+    widen(first[k]);
+    widen(second[k]);
+  }
   // The incoming cross pairs' own copies of their histories, from the list's (the two are then updated alike).
   const bool have_histories = pair_history_.size() == pairs && pair_active_.size() == pairs;
   b.incoming_history.set_cold(pair_history_.has_cold());
@@ -1077,31 +1110,82 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     // blocks' threads read in phase 1 (their cross pairs): after the barrier no thread reads another block's.
     if (kick_half_step) {
 #pragma omp barrier
-      for (std::size_t b = thread; b < block_count; b += team) {
-        const std::size_t begin = blocks.particle_start[b], end = blocks.particle_start[b + 1];
-        if (!drift_next) {
-          for (std::size_t i = begin; i < end; ++i) {
-            v[i] += force[i] * (half / mass[i]);
-            w[i] += torque[i] * (half / inertia[i]);
-            finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
+      // The kick of one range of particles: this step's second half kick and, with `drift` (std::true_type or
+      // std::false_type: two loops, no test per particle), the next step's first half kick and drift (the two
+      // half kicks share their quotients: the same bits as two divisions each). Captures by value (as
+      // evaluate_pair) and returns the range's reductions, so that nothing is reloaded through the region's
+      // shared variables after each store. With `claiming`, one of the lines in `claim` is claimed for writing
+      // every claim.every particles.
+      struct Claim {
+        const char* array[3];
+        std::size_t bytes, every;  // bytes of each array's span; particles per claimed line
+        std::size_t next_array, next_offset, since;
+      };
+      struct KickResult {
+        bool finite = true, runaway = false;
+        double max_displacement2 = 0.0;
+      };
+      auto kick_range = [=](std::size_t lo, std::size_t hi, auto drift, auto claiming,
+                            Claim& claim) AUGER_DEM_LAMBDA_INLINE -> KickResult {
+        KickResult r;
+        std::size_t next_array = claim.next_array, next_offset = claim.next_offset, since = claim.since;
+        for (std::size_t i = lo; i < hi; ++i) {
+          if constexpr (decltype(claiming)::value) {
+            if (next_array < 3 && ++since >= claim.every) {
+              since = 0;
+              prefetch_for_write(claim.array[next_array] + next_offset);
+              next_offset += 64;  // one cache line
+              if (next_offset >= claim.bytes) next_offset = 0, ++next_array;
+            }
           }
-        } else {
-          // This step's second half kick, then the next step's first half kick and drift. The two half kicks share their quotients (the same bits as two divisions each).
-          for (std::size_t i = begin; i < end; ++i) {
-            const double kick_v = half / mass[i], kick_w = half / inertia[i];
-            const Vec3 f = force[i], t = torque[i];
-            v[i] += f * kick_v;
-            w[i] += t * kick_w;
-            finite = finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
+          const double kick_v = half / mass[i], kick_w = half / inertia[i];
+          const Vec3 f = force[i], t = torque[i];
+          v[i] += f * kick_v;
+          w[i] += t * kick_w;
+          r.finite = r.finite && std::isfinite(x[i].x + x[i].y + x[i].z + v[i].x + v[i].y + v[i].z);
+          if constexpr (decltype(drift)::value) {
             v[i] += f * kick_v;
             w[i] += t * kick_w;
             drifted_x[i] += v[i] * drift_dt;
-            drift_runaway = drift_runaway || norm2(v[i]) > runaway_factor2 * radius[i] * radius[i];
+            r.runaway = r.runaway || norm2(v[i]) > runaway_factor2 * radius[i] * radius[i];
             if (have_reference) {
-              drift_max_displacement2 = std::max(drift_max_displacement2, norm2(drifted_x[i] - reference[i]));
+              r.max_displacement2 = std::max(r.max_displacement2, norm2(drifted_x[i] - reference[i]));
             }
           }
         }
+        claim.next_array = next_array, claim.next_offset = next_offset, claim.since = since;
+        return r;
+      };
+      // A block's kick: the particles that other blocks read come last. Their lines are shared with the reader's
+      // cache, and a store to a shared line waits for the other copies to be invalidated (in slow periods of
+      // the host ~3x the kick of an unshared particle on the 20k bed, measured): while the rest of the block is
+      // kicked, the span's lines of velocity, spin and position are claimed for writing, spread evenly (claimed
+      // in a burst they help less). Every particle's kick is independent of the others' and the reductions are
+      // max, and, or: the order changes no result.
+      auto kick_block = [=](std::size_t begin, std::size_t end, std::size_t shared_begin, std::size_t shared_end,
+                            auto drift) AUGER_DEM_LAMBDA_INLINE -> KickResult {
+        Claim claim{{reinterpret_cast<const char*>(v + shared_begin), reinterpret_cast<const char*>(w + shared_begin),
+                     reinterpret_cast<const char*>(x + shared_begin)},
+                    (shared_end - shared_begin) * sizeof(Vec3), 1, 3, 0, 0};
+        if (shared_end == shared_begin) return kick_range(begin, end, drift, std::false_type{}, claim);
+        claim.next_array = 0;
+        const std::size_t lines = 3 * (claim.bytes / 64 + 1);
+        claim.every = std::max<std::size_t>(1, (end - begin - (shared_end - shared_begin)) / lines);
+        const KickResult a = kick_range(begin, shared_begin, drift, std::true_type{}, claim);
+        const KickResult b = kick_range(shared_end, end, drift, std::true_type{}, claim);
+        const KickResult c = kick_range(shared_begin, shared_end, drift, std::false_type{}, claim);
+        return {a.finite && b.finite && c.finite, a.runaway || b.runaway || c.runaway,
+                std::max({a.max_displacement2, b.max_displacement2, c.max_displacement2})};
+      };
+      for (std::size_t b = thread; b < block_count; b += team) {
+        const std::size_t begin = blocks.particle_start[b], end = blocks.particle_start[b + 1];
+        const std::size_t shared_begin = block_count > 1 ? blocks.shared_start[b] : begin;
+        const std::size_t shared_end = block_count > 1 ? blocks.shared_end[b] : begin;
+        const KickResult r = drift_next ? kick_block(begin, end, shared_begin, shared_end, std::true_type{})
+                                        : kick_block(begin, end, shared_begin, shared_end, std::false_type{});
+        finite = finite && r.finite;
+        drift_runaway = drift_runaway || r.runaway;
+        drift_max_displacement2 = std::max(drift_max_displacement2, r.max_displacement2);
       }
     }
   }

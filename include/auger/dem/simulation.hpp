@@ -201,6 +201,11 @@ class Simulation {
     std::size_t list_version = 0;     ///< list_version_ it was built for
     std::size_t particles = 0;
     std::vector<std::size_t> particle_start, pair_start, incoming_start, near_wall_start;
+    /// Per block: [shared_start[b], shared_end[b]) spans the block's particles that other blocks' cross pairs
+    /// read (empty when none). The half kick moves these last, after the rest of the block, and claims their
+    /// cache lines for writing meanwhile (the other thread's reads left them shared). Only a speed hint: the
+    /// barrier before the kick makes every order correct, and every order gives the same bits.
+    std::vector<std::size_t> shared_start, shared_end;
     std::vector<std::uint32_t> incoming;  ///< per block, in pair order: cross pairs whose second it owns
     /// Per entry of `incoming`: the second block's copy of the pair's history and its flag (1: it had a force
     /// in the last evaluation), copied from the list's when the blocks are built.
