@@ -5,7 +5,9 @@
 #include <filesystem>
 #include <memory>
 #include <sstream>
+#include <string>
 #include <system_error>
+#include <vector>
 
 #include "auger/core/error.hpp"
 #include "auger/dem/packed_bed.hpp"
@@ -22,6 +24,7 @@ struct BenchPackedBedOptions {
   bool keep_pair_forces = false;
   int threads = 1;
   std::size_t steps = 2000;
+  std::size_t timed_runs = 1;
   std::size_t relax_steps = 1000;
   std::size_t settle_max_steps = 40000;
   std::uint64_t seed = 48271;
@@ -35,6 +38,14 @@ std::string fmt(double v) {
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, "%.4g", v);
   return buffer;
+}
+
+/// " (the fastest of N runs: a, b, ... s)" when there was more than one timed run, else "".
+std::string runs_text(const std::vector<double>& run_wall_s) {
+  if (run_wall_s.size() < 2) return "";
+  std::string text = " (the fastest of " + std::to_string(run_wall_s.size()) + " runs:";
+  for (std::size_t k = 0; k < run_wall_s.size(); ++k) text += (k == 0 ? " " : ", ") + fmt(run_wall_s[k]);
+  return text + " s)";
 }
 
 /// $XDG_CACHE_HOME/auger/packed-bed, else <directory of the auger executable>/cache/packed-bed (the build
@@ -60,6 +71,7 @@ void run_packed_bed(const BenchPackedBedOptions& o) {
   const dem::PackedBedLattice lattice = dem::packed_bed_lattice(o.particles);  // InputError for a bad count
   b.threads = o.threads;
   b.steps = o.steps;
+  b.timed_runs = o.timed_runs;
   b.relax_steps = o.relax_steps;
   b.settle_max_steps = o.settle_max_steps;
   if (!o.no_cache) {
@@ -83,6 +95,8 @@ void run_packed_bed(const BenchPackedBedOptions& o) {
              {"lattice", {lattice.nx, lattice.ny, lattice.nz}},
              {"steps", r.steps},
              {"threads", r.threads},
+             {"timed_runs", r.run_wall_s.size()},
+             {"run_wall_s", r.run_wall_s},
              {"wall_s", io::json_number(r.wall_s)},
              {"particle_steps_per_s", io::json_number(r.particle_steps_per_s)},
              {"cpu_s", io::json_number(r.cpu_s)},
@@ -102,7 +116,8 @@ void run_packed_bed(const BenchPackedBedOptions& o) {
   std::ostringstream t;
   t << "packed bed " << lattice.nx << "x" << lattice.ny << "x" << lattice.nz << " = " << r.particles << " spheres, "
     << o.model << " + " << o.tangential << ", " << r.threads << " thread(s)\n"
-    << "timed            " << r.steps << " steps in " << fmt(r.wall_s) << " s = " << fmt(r.particle_steps_per_s)
+    << "timed            " << r.steps << " steps in " << fmt(r.wall_s) << " s" << runs_text(r.run_wall_s) << " = "
+    << fmt(r.particle_steps_per_s)
     << " particle-steps/s (" << fmt(r.particle_steps_per_cpu_s) << " per processor second)\n"
     << "contacts         " << fmt(r.contacts_per_particle) << " per particle (neighbour pairs "
     << fmt(r.neighbor_pairs_per_particle) << " per particle, " << r.rebuilds << " list rebuilds)\n"
@@ -130,7 +145,11 @@ const CommandRegistrar reg(80, [](CLI::App& app) {
                   "(partial slip; the bed is then settled and cached with it)")
       ->check(CLI::IsMember({"mindlin", "mindlin_deresiewicz"}))->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 1024))->capture_default_str();
-  cmd->add_option("--steps", o->steps, "timed steps")->check(CLI::Range(1, 100000000))->capture_default_str();
+  cmd->add_option("--steps", o->steps, "timed steps per timed run")->check(CLI::Range(1, 100000000))->capture_default_str();
+  cmd->add_option("--timed-runs", o->timed_runs,
+                  "timed runs of --steps steps, one after the other; the fastest is reported (LAMMPS bench.in "
+                  "times 2 and run_vs_lammps.sh reports its faster: give 2 to measure both codes alike)")
+      ->check(CLI::Range(1, 1000))->capture_default_str();
   cmd->add_option("--relax-steps", o->relax_steps, "untimed steps after loading the settled bed (as bench.in)")
       ->capture_default_str();
   cmd->add_option("--settle-max-steps", o->settle_max_steps,

@@ -226,6 +226,9 @@ PackedBedBenchmarkResult run_packed_bed_benchmark(const PackedBedBenchmarkOption
   namespace fs = std::filesystem;
   PackedBedBenchmarkResult r;
   r.lattice = packed_bed_lattice(o.spec.particles);  // InputError for a bad count, before anything runs
+  if (o.timed_runs == 0) {
+    throw InputError("packed bed benchmark", "timed_runs = 0", "time at least one run (timed_runs >= 1)");
+  }
   r.threads = set_dem_threads(o.threads);
   r.steps = o.steps;
   r.relax_steps = o.relax_steps;
@@ -283,15 +286,23 @@ PackedBedBenchmarkResult run_packed_bed_benchmark(const PackedBedBenchmarkOption
     say("relaxing " + std::to_string(o.relax_steps) + " steps (untimed)");
     sim->run_steps(o.relax_steps);
   }
-  const std::size_t rebuilds_before = sim->neighbor_rebuilds();
-  say("timing " + std::to_string(o.steps) + " steps of " + std::to_string(sim->particles().size()) + " particles (" +
-      (o.spec.model == PackedBedModel::jkr ? "jkr" : "hertz") + ", " + std::to_string(r.threads) + " thread(s))");
-  const std::clock_t cpu_start = std::clock();
-  const auto start = std::chrono::steady_clock::now();
-  sim->run_steps(o.steps);
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  r.cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
-  r.rebuilds = sim->neighbor_rebuilds() - rebuilds_before;
+  for (std::size_t run = 0; run < o.timed_runs; ++run) {
+    const std::size_t rebuilds_before = sim->neighbor_rebuilds();
+    say("timing " + (o.timed_runs > 1 ? "run " + std::to_string(run + 1) + " of " + std::to_string(o.timed_runs) + ": " : std::string()) +
+        std::to_string(o.steps) + " steps of " + std::to_string(sim->particles().size()) + " particles (" +
+        (o.spec.model == PackedBedModel::jkr ? "jkr" : "hertz") + ", " + std::to_string(r.threads) + " thread(s))");
+    const std::clock_t cpu_start = std::clock();
+    const auto start = std::chrono::steady_clock::now();
+    sim->run_steps(o.steps);
+    const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double cpu_s = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+    r.run_wall_s.push_back(wall_s);
+    if (run == 0 || wall_s < r.wall_s) {
+      r.wall_s = wall_s;
+      r.cpu_s = cpu_s;
+      r.rebuilds = sim->neighbor_rebuilds() - rebuilds_before;
+    }
+  }
   r.particles = sim->particles().size();
   const double n = static_cast<double>(r.particles);
   r.particle_steps_per_s = r.wall_s > 0.0 ? n * static_cast<double>(o.steps) / r.wall_s : 0.0;

@@ -30,6 +30,9 @@ inline bool is_default(const ContactHistory& h) { return history_is_empty(h); }
 
 inline ContactHistory flipped(const ContactHistory& h) { return reversed_orientation(h); }
 
+// The cache-line size the kick's write claims step by (on another size the claims only cover less or more).
+constexpr std::size_t kCacheLineBytes = 64;
+
 // Asks for the cache line at `p` in a writable state ahead of a store. x86's PREFETCHW, written out because
 // GCC emits __builtin_prefetch(p, 1) as a plain read prefetch (PREFETCHT0) unless built with -mprfchw; a
 // read prefetch does not take a line that another core shares (measured: no gain, docs/benchmarks.md).
@@ -590,20 +593,22 @@ void Simulation::build_force_blocks(std::size_t blocks) {
   // by the second's block) and the second particles (read by the first's).
   b.shared_start.assign(blocks, 0);
   b.shared_end.assign(blocks, 0);
-  for (std::size_t t = 0; t < blocks; ++t) b.shared_start[t] = b.shared_end[t] = b.particle_start[t];
+  // Each span starts inverted ([end, start): empty once clamped) and widens to cover its particles.
+  for (std::size_t t = 0; t < blocks; ++t) {
+    b.shared_start[t] = b.particle_start[t + 1];
+    b.shared_end[t] = b.particle_start[t];
+  }
   auto widen = [&](std::size_t i) {
     const std::size_t t = block_of(i);
-    if (b.shared_start[t] == b.shared_end[t]) {
-      b.shared_start[t] = i;
-      b.shared_end[t] = i + 1;
-    } else {
-      b.shared_start[t] = std::min(b.shared_start[t], i);
-      b.shared_end[t] = std::max(b.shared_end[t], i + 1);
-    }
+    b.shared_start[t] = std::min(b.shared_start[t], i);
+    b.shared_end[t] = std::max(b.shared_end[t], i + 1);
   };
   for (const std::uint32_t k : b.incoming) {
     widen(first[k]);
     widen(second[k]);
+  }
+  for (std::size_t t = 0; t < blocks; ++t) {
+    if (b.shared_start[t] >= b.shared_end[t]) b.shared_start[t] = b.shared_end[t] = b.particle_start[t];
   }
   // The incoming cross pairs' own copies of their histories, from the list's (the two are then updated alike).
   const bool have_histories = pair_history_.size() == pairs && pair_active_.size() == pairs;
@@ -1134,7 +1139,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             if (next_array < 3 && ++since >= claim.every) {
               since = 0;
               prefetch_for_write(claim.array[next_array] + next_offset);
-              next_offset += 64;  // one cache line
+              next_offset += kCacheLineBytes;
               if (next_offset >= claim.bytes) next_offset = 0, ++next_array;
             }
           }
@@ -1169,7 +1174,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
                     (shared_end - shared_begin) * sizeof(Vec3), 1, 3, 0, 0};
         if (shared_end == shared_begin) return kick_range(begin, end, drift, std::false_type{}, claim);
         claim.next_array = 0;
-        const std::size_t lines = 3 * (claim.bytes / 64 + 1);
+        const std::size_t lines = 3 * (claim.bytes / kCacheLineBytes + 1);
         claim.every = std::max<std::size_t>(1, (end - begin - (shared_end - shared_begin)) / lines);
         const KickResult a = kick_range(begin, shared_begin, drift, std::true_type{}, claim);
         const KickResult b = kick_range(shared_end, end, drift, std::true_type{}, claim);

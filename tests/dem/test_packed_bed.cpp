@@ -2,6 +2,7 @@
 // with the floor carrying its weight.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -131,4 +132,36 @@ TEST(PackedBed, LammpsDataFileGivesTheSameSpheresInIdOrder) {
   EXPECT_THROW(add_lammps_sphere_data(*broken, spec, path), auger::IoError);
   EXPECT_THROW(add_lammps_sphere_data(*broken, spec, path + ".missing"), auger::IoError);
   std::remove(path.c_str());
+}
+
+TEST(PackedBed, TimedRunsAreTimedOneAfterTheOtherAndTheFastestIsReported) {
+  // run_vs_lammps.sh times two runs per code, as bench.in does, and reports the faster of each: the figures
+  // must be those of the fastest run, and the runs must continue one another (the particle-steps add up).
+  PackedBedBenchmarkOptions o;
+  o.spec.particles = 320;
+  o.steps = 30;
+  o.relax_steps = 0;
+  o.settle_max_steps = 50;
+  o.timed_runs = 3;
+  const PackedBedBenchmarkResult r = run_packed_bed_benchmark(o);
+  ASSERT_EQ(r.run_wall_s.size(), 3u);
+  double fastest = r.run_wall_s[0];
+  for (const double s : r.run_wall_s) {
+    EXPECT_GT(s, 0.0);
+    fastest = std::min(fastest, s);
+  }
+  EXPECT_EQ(r.wall_s, fastest);
+  EXPECT_DOUBLE_EQ(r.particle_steps_per_s, 320.0 * 30.0 / fastest);
+  EXPECT_EQ(r.steps, 30u);
+
+  // Three runs of 30 steps leave the bed where one of 90 does (the same steps, timed in three pieces).
+  PackedBedBenchmarkOptions once = o;
+  once.steps = 90;
+  once.timed_runs = 1;
+  const PackedBedBenchmarkResult one = run_packed_bed_benchmark(once);
+  EXPECT_EQ(one.run_wall_s.size(), 1u);
+  EXPECT_EQ(one.kinetic_energy_per_particle_j, r.kinetic_energy_per_particle_j);
+
+  o.timed_runs = 0;
+  EXPECT_THROW(run_packed_bed_benchmark(o), auger::InputError);
 }

@@ -88,7 +88,10 @@ double packed_bed_coordination(const Simulation& simulation);
 struct PackedBedBenchmarkOptions {
   PackedBedSpec spec;
   int threads = 1;                    ///< OpenMP threads (set for the whole process)
-  std::size_t steps = 2000;           ///< timed steps
+  std::size_t steps = 2000;           ///< timed steps per timed run
+  /// Timed runs of `steps` steps each, one after the other; the fastest is reported (bench.in times two runs
+  /// and run_vs_lammps.sh reports the faster: with 2 the two codes are measured alike).
+  std::size_t timed_runs = 1;
   std::size_t relax_steps = 1000;     ///< untimed steps after loading the settled bed (bench.in: 1000)
   std::size_t settle_max_steps = 40000;
   double settle_threshold_j = 2.5e-12;
@@ -104,6 +107,8 @@ struct PackedBedBenchmarkResult {
   PackedBedLattice lattice;
   std::size_t particles = 0, steps = 0, relax_steps = 0;
   int threads = 1;
+  /// Wall time of each timed run, in order; the figures below are those of the fastest.
+  std::vector<double> run_wall_s;
   double wall_s = 0.0;
   double particle_steps_per_s = 0.0;
   /// Processor time of the timed steps, all threads together (std::clock), and particle-steps per processor
@@ -112,16 +117,17 @@ struct PackedBedBenchmarkResult {
   double particle_steps_per_cpu_s = 0.0;
   double contacts_per_particle = 0.0;        ///< mean particle–particle coordination number at the end
   double neighbor_pairs_per_particle = 0.0;  ///< Verlet-list pairs (half list) per particle
-  std::size_t rebuilds = 0;                  ///< list rebuilds during the timed steps
+  std::size_t rebuilds = 0;                  ///< list rebuilds during the fastest timed run
   double time_step_s = 0.0;
   SettleOutcome settle;
   bool settled_from_cache = false;
-  double kinetic_energy_per_particle_j = 0.0;  ///< at the end of the timed steps
+  double kinetic_energy_per_particle_j = 0.0;  ///< at the end of the last timed run
 };
 
 /// Settles (Hertz, as LAMMPS settle.in does, whatever the timed normal law; with the spec's tangential slot, so
 /// the cached springs mean what the timed slot expects) or loads the settled bed, relaxes it with the requested
-/// model, and times `steps` steps. Throws InputError for a bad particle count, IoError for
+/// model, and times `timed_runs` runs of `steps` steps. Throws InputError for a bad particle count or no timed
+/// run, IoError for
 /// an unreadable cache.
 PackedBedBenchmarkResult run_packed_bed_benchmark(const PackedBedBenchmarkOptions& options);
 
