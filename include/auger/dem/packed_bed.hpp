@@ -8,6 +8,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "auger/dem/simulation.hpp"
 
@@ -127,8 +128,7 @@ struct PackedBedBenchmarkResult {
 /// Settles (Hertz, as LAMMPS settle.in does, whatever the timed normal law; with the spec's tangential slot, so
 /// the cached springs mean what the timed slot expects) or loads the settled bed, relaxes it with the requested
 /// model, and times `timed_runs` runs of `steps` steps. Throws InputError for a bad particle count or no timed
-/// run, IoError for
-/// an unreadable cache.
+/// run, IoError for an unreadable cache.
 PackedBedBenchmarkResult run_packed_bed_benchmark(const PackedBedBenchmarkOptions& options);
 
 /// Sets the OpenMP thread count for the following runs (no-op without OpenMP); returns the count in effect.
