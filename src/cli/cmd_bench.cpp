@@ -145,7 +145,9 @@ const CommandRegistrar reg(80, [](CLI::App& app) {
                   "(partial slip; the bed is then settled and cached with it)")
       ->check(CLI::IsMember({"mindlin", "mindlin_deresiewicz"}))->capture_default_str();
   cmd->add_option("--threads", o->threads, "OpenMP threads")->check(CLI::Range(1, 1024))->capture_default_str();
-  cmd->add_option("--steps", o->steps, "timed steps per timed run")->check(CLI::Range(1, 100000000))->capture_default_str();
+  cmd->add_option("--steps", o->steps, "timed steps per timed run")
+      ->check(CLI::Range(1, 100000000))
+      ->capture_default_str();
   cmd->add_option("--timed-runs", o->timed_runs,
                   "timed runs of --steps steps, one after the other; the fastest is reported (LAMMPS bench.in "
                   "times 2 and run_vs_lammps.sh reports its faster: give 2 to measure both codes alike)")

@@ -286,11 +286,13 @@ PackedBedBenchmarkResult run_packed_bed_benchmark(const PackedBedBenchmarkOption
     say("relaxing " + std::to_string(o.relax_steps) + " steps (untimed)");
     sim->run_steps(o.relax_steps);
   }
+  const std::string what = std::to_string(o.steps) + " steps of " + std::to_string(sim->particles().size()) +
+                           " particles (" + (o.spec.model == PackedBedModel::jkr ? "jkr" : "hertz") + ", " +
+                           std::to_string(r.threads) + " thread(s))";
   for (std::size_t run = 0; run < o.timed_runs; ++run) {
     const std::size_t rebuilds_before = sim->neighbor_rebuilds();
-    say("timing " + (o.timed_runs > 1 ? "run " + std::to_string(run + 1) + " of " + std::to_string(o.timed_runs) + ": " : std::string()) +
-        std::to_string(o.steps) + " steps of " + std::to_string(sim->particles().size()) + " particles (" +
-        (o.spec.model == PackedBedModel::jkr ? "jkr" : "hertz") + ", " + std::to_string(r.threads) + " thread(s))");
+    say(o.timed_runs > 1 ? "timing run " + std::to_string(run + 1) + " of " + std::to_string(o.timed_runs) + ": " + what
+                         : "timing " + what);
     const std::clock_t cpu_start = std::clock();
     const auto start = std::chrono::steady_clock::now();
     sim->run_steps(o.steps);

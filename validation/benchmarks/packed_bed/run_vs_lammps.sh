@@ -130,19 +130,22 @@ run_auger() {  # size model threads json
   OMP_PROC_BIND=close OMP_PLACES=cores \
   "$auger" bench packed-bed --particles "$(particles_of "$1")" --model "$2" --threads "$3" --steps "$steps" \
       --timed-runs "$timed_runs" --relax-steps 1000 "${bed[@]}" --format json > "$4" 2> /dev/null
-  local wall cpu first particles
+  local wall cpu first
   wall=$(sed -n 's/.*"particle_steps_per_s": *\([0-9.eE+-]*\).*/\1/p' "$4")
   cpu=$(sed -n 's/.*"particle_steps_per_cpu_s": *\([0-9.eE+-]*\).*/\1/p' "$4")
-  particles=$(sed -n 's/.*"particles": *\([0-9]*\).*/\1/p' "$4")
   first=$(tr -d ' \n' < "$4" | sed -n 's/.*"run_wall_s":\[\([0-9.eE+-]*\).*/\1/p')
-  awk -v w="$wall" -v c="$cpu" -v t="$3" -v f="$first" -v n="$particles" -v s="$steps" \
+  awk -v w="$wall" -v c="$cpu" -v t="$3" -v f="$first" -v n="$(particles_of "$1")" -v s="$steps" \
       'BEGIN { printf "%.6g %.6g %.6g\n", w, c * t, (f > 0 ? n * s / f : 0) }'
 }
 
-# The host's state now: "ROUND_TRIP_NS SLOWDOWN" (nan nan without a probe).
+# The host's state now: "ROUND_TRIP_NS SLOWDOWN" (nan nan without a probe or its figures).
 probe_host() {
-  if [[ "$host_probe" == none ]]; then echo "nan nan"; return; fi
-  "$host_probe" | sed -n 's/.*"core_to_core_round_trip_ns": *\([0-9.eE+-]*\).*"two_core_slowdown": *\([0-9.eE+-]*\).*/\1 \2/p'
+  local state=""
+  if [[ "$host_probe" != none ]]; then  # a machine with one processor prints no figures
+    state=$("$host_probe" |
+      sed -n 's/.*"core_to_core_round_trip_ns": *\([0-9.eE+-]*\).*"two_core_slowdown": *\([0-9.eE+-]*\).*/\1 \2/p')
+  fi
+  echo "${state:-nan nan}"
 }
 
 results="$scratch/results.tsv"
