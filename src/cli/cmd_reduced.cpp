@@ -17,6 +17,7 @@
 #include "auger/pipeline/stats_report.hpp"
 #include "auger/reduced/simulation.hpp"
 #include "auger/reduced/steady_state.hpp"
+#include "auger/reduced/transient_metrics.hpp"
 #include "command.hpp"
 
 namespace auger::cli {
@@ -192,6 +193,22 @@ void run_transient(const ReducedCliOptions& o) {
   io::Json steady = io::Json::array();
   for (double t : tr.steady_state_time_s) steady.push_back(io::json_number(t));
   j["steady_state_time_s"] = steady;
+  // Time scales per segment (start-up, then each step) beside the plug transit time of the conveyor modelled.
+  io::Json scales = io::Json::array();
+  io::CsvWriter sw({"start_time_s", "rpm", "initial_outflow_kg_s", "final_outflow_kg_s", "half_change_time_s",
+                    "settling_time_s", "plug_transit_time_s"});
+  for (const auto& s : reduced::transient_time_scales(p.geometry, schedule, tr)) {
+    scales.push_back({{"start_time_s", s.start_time_s},
+                      {"rpm", s.speed_rpm},
+                      {"initial_outflow_kg_s", s.initial_outflow_kg_s},
+                      {"final_outflow_kg_s", s.final_outflow_kg_s},
+                      {"half_change_time_s", io::json_number(s.half_change_time_s)},
+                      {"settling_time_s", io::json_number(s.settling_time_s)},
+                      {"plug_transit_time_s", io::json_number(s.plug_transit_time_s)}});
+    sw.row(std::vector<double>{s.start_time_s, s.speed_rpm, s.initial_outflow_kg_s, s.final_outflow_kg_s,
+                               s.half_change_time_s, s.settling_time_s, s.plug_transit_time_s});
+  }
+  j["time_scales"] = scales;
   // Fill along the screw at a few times (quarters of the run and the end): the front advancing from the hopper.
   const reduced::CompartmentModel model(p, schedule);
   const auto positions = cell_positions_m(p, model.cell_count());
@@ -236,6 +253,7 @@ void run_transient(const ReducedCliOptions& o) {
       fw.row(row);
     }
     fw.write(d / "fill_profile.csv");
+    sw.write(d / "time_scales.csv");
     io::write_file_atomic(d / "transient.json", io::to_json_text(j));
     io::render_png(c, d / "start_up.png");
     io::render_png(fill_chart, d / "fill_profile.png");

@@ -46,8 +46,8 @@ void validate(const ReducedModelParameters& p) {
   require(p.cells_per_pitch >= 1 && p.cells_per_pitch <= 64, "cells_per_pitch", p.cells_per_pitch, "in 1..64");
   require(p.volumetric_efficiency > 0 && p.volumetric_efficiency <= 1.5, "volumetric_efficiency",
           p.volumetric_efficiency, "in (0, 1.5]");
-  require(p.fill_efficiency_slope >= 0 && p.fill_efficiency_slope < 1, "fill_efficiency_slope",
-          p.fill_efficiency_slope, "in [0, 1)");
+  require(p.fill_efficiency_slope > -2 && p.fill_efficiency_slope < 1, "fill_efficiency_slope",
+          p.fill_efficiency_slope, "in (-2, 1)");
   require(p.max_fill > 0 && p.max_fill <= 1.5, "max_fill", p.max_fill, "in (0, 1.5]");
   require(p.intake_time_constant_s > 0, "intake_time_constant_s", p.intake_time_constant_s, "> 0");
   require(p.backflow_coefficient >= 0, "backflow_coefficient", p.backflow_coefficient, ">= 0");
