@@ -57,14 +57,16 @@ void run_snapshot(const DemSnapshotCliOptions& o) {
   j["time_s"] = info.frame.time_s >= 0.0 ? io::Json(info.frame.time_s) : io::Json(nullptr);
   j["particles"] = info.particles;
   j["velocity_limit_m_s"] = info.velocity_limit_m_s;
+  j["velocity_min_m_s"] = info.velocity_min_m_s;
+  j["velocity_max_m_s"] = info.velocity_max_m_s;
   j["view"] = o.view;
   j["width_px"] = o.width;
   j["height_px"] = o.height;
   std::ostringstream t;
   t << "wrote " << info.png.string() << ": frame " << info.frame.index;
   if (info.frame.time_s >= 0.0) t << " (t = " << short_number(info.frame.time_s) << " s)";
-  t << ", " << info.particles << " particles coloured by axial velocity over +-" << short_number(info.velocity_limit_m_s)
-    << " m/s, " << o.view << " view, " << o.width << " x " << o.height << " px\n";
+  t << ", " << info.particles << " particles coloured by axial velocity from " << short_number(info.velocity_min_m_s)
+    << " to " << short_number(info.velocity_max_m_s) << " m/s, " << o.view << " view, " << o.width << " x " << o.height << " px\n";
   OutputOptions out;
   out.format = o.format;
   emit(out, t.str(), j);

@@ -727,6 +727,32 @@ std::string short_number(double v) {
   return buffer;
 }
 
+
+// Colour range of the axial velocity: a given limit L gives [-L, L]; otherwise from the data's 2nd and 98th
+// percentiles (lo, hi): symmetric about 0, +-max(|lo|, |hi|), when the powder moves both ways (the smaller side at
+// least a tenth of the larger: back-flow), else from 0 to the dominant side (0 .. hi when conveying along +x), so a
+// bed that moves one way is not all drawn in the end colour. At least 1 mm/s wide.
+struct ColourRange {
+  double low = -1e-3, high = 1e-3;
+};
+ColourRange axial_velocity_range(std::vector<double> vx, const std::optional<double>& limit) {
+  if (limit) {
+    if (!(*limit > 0.0) || !std::isfinite(*limit))
+      throw InputError("velocity colour limit", format_value(*limit) + " m/s", "give a positive limit");
+    return {-*limit, *limit};
+  }
+  if (vx.empty()) return {};
+  std::sort(vx.begin(), vx.end());
+  const auto at = [&vx](double q) { return vx[static_cast<std::size_t>(q * static_cast<double>(vx.size() - 1))]; };
+  const double lo = std::min(at(0.02), 0.0), hi = std::max(at(0.98), 0.0);
+  constexpr double minimum = 1e-3;
+  if (-lo >= 0.1 * hi && hi >= -0.1 * lo) {
+    const double l = std::max({-lo, hi, minimum});
+    return {-l, l};
+  }
+  if (hi >= -lo) return {0.0, std::max(hi, minimum)};
+  return {std::min(lo, -minimum), 0.0};
+}
 }  // namespace
 
 RunSnapshotInfo render_run_snapshot(const fs::path& run_dir, const fs::path& png_path,
@@ -760,25 +786,16 @@ RunSnapshotInfo render_run_snapshot(const fs::path& run_dir, const fs::path& png
   scene.width_px = options.width_px;
   scene.height_px = options.height_px;
   auto& sp = scene.spheres;
-  std::vector<double> abs_vx;
+  std::vector<double> vx;
   for (std::size_t i = 0; i < n; ++i) {
     sp.centres_m.push_back({particles.xyz[3 * i], particles.xyz[3 * i + 1], particles.xyz[3 * i + 2]});
     sp.radii_m.push_back(radius->values[i]);
     sp.scalar.push_back(velocity->values[3 * i]);  // axial velocity: the screw axis is +x
-    abs_vx.push_back(std::abs(velocity->values[3 * i]));
+    vx.push_back(velocity->values[3 * i]);
   }
-  double limit = 1e-3;
-  if (options.velocity_limit_m_s) {
-    if (!(*options.velocity_limit_m_s > 0.0) || !std::isfinite(*options.velocity_limit_m_s))
-      throw InputError("velocity colour limit", format_value(*options.velocity_limit_m_s) + " m/s", "give a positive limit");
-    limit = *options.velocity_limit_m_s;
-  } else if (!abs_vx.empty()) {
-    const std::size_t k = static_cast<std::size_t>(0.98 * static_cast<double>(abs_vx.size() - 1));
-    std::nth_element(abs_vx.begin(), abs_vx.begin() + static_cast<std::ptrdiff_t>(k), abs_vx.end());
-    limit = std::max(limit, abs_vx[k]);
-  }
-  sp.scalar_min = -limit;
-  sp.scalar_max = limit;
+  const ColourRange range = axial_velocity_range(vx, options.velocity_limit_m_s);
+  sp.scalar_min = range.low;
+  sp.scalar_max = range.high;
   sp.scalar_title = "v_x [m/s]";
 
   Vec3 lo{1e300, 1e300, 1e300}, hi{-1e300, -1e300, -1e300};
@@ -864,7 +881,9 @@ RunSnapshotInfo render_run_snapshot(const fs::path& run_dir, const fs::path& png
   }
   render_png(scene, png_path);
   info.particles = n;
-  info.velocity_limit_m_s = limit;
+  info.velocity_limit_m_s = std::max(std::abs(range.low), std::abs(range.high));
+  info.velocity_min_m_s = range.low;
+  info.velocity_max_m_s = range.high;
   info.png = png_path;
   return info;
 }

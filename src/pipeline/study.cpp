@@ -756,8 +756,20 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   for (std::size_t i = 0; i < camp.selected.size(); ++i) md << (i ? ", " : "") << camp.selected[i];
   md << ". Optimum:";
   for (const auto& [k, v] : out.optimum) md << " " << k << " = " << fmt(v, 5) << ";";
-  md << " predicted " << fmt(camp.optimum.prediction.value, 5) << " kg/s, " << fmt(100 * card.confidence, 3) << " % PI ["
-     << fmt(camp.optimum.prediction.pi_low, 5) << ", " << fmt(camp.optimum.prediction.pi_high, 5) << "] kg/s.\n\n";
+  // A deterministic surrogate that the response surface reproduces without residual has a zero-width interval:
+  // that is no prediction interval and is not printed as one.
+  const bool pi_has_width = camp.optimum.prediction.pi_high - camp.optimum.prediction.pi_low >
+                            1e-9 * std::max(1.0, std::abs(camp.optimum.prediction.value));
+  md << " predicted " << fmt(camp.optimum.prediction.value, 5) << " kg/s";
+  if (pi_has_width) {
+    md << ", " << fmt(100 * card.confidence, 3) << " % PI [" << fmt(camp.optimum.prediction.pi_low, 5) << ", "
+       << fmt(camp.optimum.prediction.pi_high, 5) << "] kg/s.\n\n";
+  } else {
+    md << "; no prediction interval: the response surface reproduces the deterministic surrogate without residual "
+          "(zero width), so it carries neither the surrogate's calibration uncertainty nor the DEM's scatter.\n\n";
+    out.notes.push_back("the response surface at the optimum has no residual error (deterministic surrogate): no "
+                        "prediction interval is reported");
+  }
   if (charts)
     md << "![Pareto chart of effects](campaign/screening_pareto.png)\n\n![Steepest path](campaign/steepest_path.png)\n\n"
        << "![Response surface](campaign/response_surface_contour.png)\n\n";
@@ -802,7 +814,7 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   md << "## 3. Verification: DEM at the optimum\n\nMass flow " << fmt(out.dem_kg_s, 5) << " ± " << fmt(out.ci95_kg_s, 3)
      << " kg/s (batch-means " << fmt(100 * vcase.conveyor.confidence, 3) << " % CI, MSER-5 truncation at " << fmt(vrun.result.steady_start_s, 3)
      << " s) against the measured " << fmt(target, 4) << " kg/s: relative error " << fmt(100 * out.relative_error, 3) << " % ("
-     << (std::abs(out.relative_error) <= 0.02 ? "within" : "**outside**") << " the issue's 2 %). The reduced model predicted "
+     << (std::abs(out.relative_error) <= 0.02 ? "within" : "**outside**") << " the 2 % acceptance band). The reduced model predicted "
      << fmt(camp.optimum.prediction.value, 5) << " kg/s. Run files and the VTK series: `verification/` (conveyor.pvd).\n\n";
   if (options.vtk_every > 0) {
     try {
@@ -811,7 +823,8 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
       const auto info = io::render_run_snapshot(options.out_dir / "verification", options.out_dir / "verification_snapshot.png", sno);
       out.files.push_back("verification_snapshot.png");
       md << "![Snapshot of the verification run](verification_snapshot.png)\n\nSnapshot: frame " << info.frame.index << ", "
-         << info.particles << " particles, colour range ±" << fmt(info.velocity_limit_m_s, 3) << " m/s.\n\n";
+         << info.particles << " particles, colour range " << fmt(info.velocity_min_m_s, 3) << " … "
+         << fmt(info.velocity_max_m_s, 3) << " m/s.\n\n";
     } catch (const Error& e) {
       out.notes.push_back(std::string("no snapshot of the verification run: ") + e.what());
     }
@@ -819,8 +832,12 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   if (charts) {
     io::XYChart vc{"Verification at the optimum (" + fmt(target_rpm, 4) + " r/min)", "", "mass flow (kg/s)", {}, {}, false};
     vc.series.push_back({"DEM at the optimum (95 % CI)", {1.0}, {out.dem_kg_s}, {out.ci95_kg_s}, io::SeriesStyle::ErrorBars});
-    const double pi_half = 0.5 * (camp.optimum.prediction.pi_high - camp.optimum.prediction.pi_low);
-    vc.series.push_back({"reduced-model prediction (PI)", {2.0}, {camp.optimum.prediction.value}, {pi_half}, io::SeriesStyle::ErrorBars});
+    if (pi_has_width) {
+      const double pi_half = 0.5 * (camp.optimum.prediction.pi_high - camp.optimum.prediction.pi_low);
+      vc.series.push_back({"reduced-model prediction (PI)", {2.0}, {camp.optimum.prediction.value}, {pi_half}, io::SeriesStyle::ErrorBars});
+    } else {
+      vc.series.push_back({"reduced-model prediction (no PI)", {2.0}, {camp.optimum.prediction.value}, {}, io::SeriesStyle::Points});
+    }
     vc.lines.push_back({target, "measured " + fmt(target, 4) + " kg/s", true});
     io::render_png(vc, options.out_dir / "verification.png", 700, 500);
     out.files.push_back("verification.png");
@@ -1018,9 +1035,10 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   summary["selected"] = camp.selected;
   summary["optimum"] = number_map(out.optimum);
   summary["calibrated"] = number_map(camp.calibrated);
-  summary["predicted_kg_s"] = {{"value", io::json_number(camp.optimum.prediction.value)},
-                               {"pi_low", io::json_number(camp.optimum.prediction.pi_low)},
-                               {"pi_high", io::json_number(camp.optimum.prediction.pi_high)}};
+  summary["predicted_kg_s"] = {
+      {"value", io::json_number(camp.optimum.prediction.value)},
+      {"pi_low", pi_has_width ? io::json_number(camp.optimum.prediction.pi_low) : io::Json(nullptr)},
+      {"pi_high", pi_has_width ? io::json_number(camp.optimum.prediction.pi_high) : io::Json(nullptr)}};
   summary["verification"] = {{"dem_kg_s", io::json_number(out.dem_kg_s)}, {"ci95_kg_s", io::json_number(out.ci95_kg_s)},
                              {"relative_error", io::json_number(out.relative_error)}, {"steady", steady},
                              {"rpm", target_rpm}, {"dem_parameters", number_map(dem_point)}};

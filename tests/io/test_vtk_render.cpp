@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 #include <thread>
 
 #include "auger/core/error.hpp"
@@ -346,7 +347,7 @@ TEST(VtkRender, ReadPngRefusesMissingAndNonPngFiles) {
 namespace {
 /// A run folder as `auger dem run --vtk-every` lays it out, written with io's own writer: `frames` frames of
 /// three particles moving along x at -0.2, 0 and +0.4 m/s, a screw triangle and a tube triangle.
-fs::path write_run(const std::string& name, int frames) {
+fs::path write_run(const std::string& name, int frames, const std::vector<double>& vx = {-0.2, 0.0, 0.4}) {
   const fs::path run = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
   fs::remove_all(run);
   std::vector<PvdEntry> pvd;
@@ -355,7 +356,7 @@ fs::path write_run(const std::string& name, int frames) {
     std::snprintf(stem, sizeof stem, "%05d", f);
     write_points_vtp(run / "vtk" / ("particles_" + std::string(stem) + ".vtp"),
                      {0.0, 0.0, 0.0, 0.05, 0.0, 0.0, 0.1, 0.0, 0.0},
-                     {{"radius", 1, {0.01, 0.01, 0.01}}, {"velocity", 3, {-0.2, 0, 0, 0, 0, 0, 0.4, 0, 0}},
+                     {{"radius", 1, {0.01, 0.01, 0.01}}, {"velocity", 3, {vx[0], 0, 0, vx[1], 0, 0, vx[2], 0, 0}},
                       {"id", 1, {0, 1, 2}}});
     write_triangles_vtp(run / "vtk" / ("screw_" + std::string(stem) + ".vtp"),
                         {0, 0, -0.03, 0.1, 0, -0.03, 0.05, 0.02, -0.03}, {{0, 1, 2}});
@@ -367,6 +368,26 @@ fs::path write_run(const std::string& name, int frames) {
   return run;
 }
 }  // namespace
+
+TEST(VtkRenderRun, ColourRangeIsOneSidedForAOneWayBedAndSymmetricWithBackFlow) {
+  // One way (every sphere moving along +x): 0 .. the 98th percentile (index floor(0.98 * 2) = 1 of {0.1, 0.12,
+  // 0.15} -> 0.12 m/s), not +-0.12, which would draw the whole bed in the upper half of the map.
+  const fs::path one_way = write_run("auger_render_one_way", 1, {0.1, 0.12, 0.15});
+  RunSnapshotOptions o;
+  o.width_px = 300;
+  o.height_px = 200;
+  const auto a = render_run_snapshot(one_way, one_way / "snap.png", o);
+  EXPECT_DOUBLE_EQ(a.velocity_min_m_s, 0.0);
+  EXPECT_DOUBLE_EQ(a.velocity_max_m_s, 0.12);
+  // Back-flow: 2nd percentile -0.05 (index 0), 98th 0.12: the smaller side is more than a tenth of the larger, so
+  // the range is symmetric about 0, +-0.12.
+  const fs::path both = write_run("auger_render_both_ways", 1, {-0.05, 0.12, 0.15});
+  const auto b = render_run_snapshot(both, both / "snap.png", o);
+  EXPECT_DOUBLE_EQ(b.velocity_min_m_s, -0.12);
+  EXPECT_DOUBLE_EQ(b.velocity_max_m_s, 0.12);
+  fs::remove_all(one_way);
+  fs::remove_all(both);
+}
 
 TEST(VtkRenderRun, FramesAreListedWithTheirTimes) {
   const fs::path run = write_run("auger_render_list", 3);

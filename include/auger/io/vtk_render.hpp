@@ -113,14 +113,16 @@ struct RunSnapshotOptions {
   int width_px = 1200, height_px = 700;
   SnapshotView view = SnapshotView::iso;
   std::string title;                  ///< empty: "<run folder> — frame N, t = T s"
-  /// Colour range of the axial velocity [m/s]; empty: symmetric, ± the 98th percentile of |v_x| (at least 1 mm/s).
+  /// Colour range of the axial velocity [m/s], [-limit, +limit]; empty: from the data's 2nd and 98th percentiles,
+  /// symmetric about 0 when the powder moves both ways (back-flow), else 0 .. the dominant side (at least 1 mm/s).
   std::optional<double> velocity_limit_m_s;
 };
 
 struct RunSnapshotInfo {
   RunFrame frame;
   std::size_t particles = 0;
-  double velocity_limit_m_s = 0;      ///< the colour range used: [-limit, +limit]
+  double velocity_min_m_s = 0, velocity_max_m_s = 0;  ///< the colour range used [m/s]
+  double velocity_limit_m_s = 0;      ///< max(|min|, |max|)
   std::filesystem::path png;
 };
 
