@@ -1,5 +1,5 @@
 // `auger bench packed-bed`: DEM engine throughput on the settled packed bed of issue #3 (the same bed as the
-// LAMMPS inputs in /work/shared/benchmarks/lammps), with the settled bed cached as a checkpoint.
+// LAMMPS inputs in validation/benchmarks/packed_bed/lammps), with the settled bed cached as a checkpoint.
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>

@@ -1,4 +1,5 @@
-// Set-up of the packed-bed benchmark (issue #3), mirroring /work/shared/benchmarks/lammps/settle.in.
+// Set-up of the packed-bed benchmark (issue #3), mirroring
+// validation/benchmarks/packed_bed/lammps/settle.in.
 #include "auger/dem/packed_bed.hpp"
 
 #include <cctype>

@@ -39,6 +39,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -152,9 +153,13 @@ class PrivateXServer {
     if (xvfb.empty())
       throw IoError("no X display for VTK rendering: DISPLAY is not set (or names no running server) and Xvfb is "
                     "not installed (fix: apt-get install xvfb libgl1-mesa-dri, or set DISPLAY to a running X server)");
-    char log_template[] = "/tmp/auger-xvfb-XXXXXX";
-    const int log_fd = ::mkstemp(log_template);
-    if (log_fd < 0) throw IoError("cannot create a log file for Xvfb in /tmp: " + std::string(std::strerror(errno)));
+    // The log goes to the temporary directory (TMPDIR, else /tmp: std::filesystem::temp_directory_path).
+    const std::string log_dir = std::filesystem::temp_directory_path().string();
+    std::string log_template = log_dir + "/auger-xvfb-XXXXXX";
+    const int log_fd = ::mkstemp(log_template.data());
+    if (log_fd < 0)
+      throw IoError("cannot create a log file for Xvfb in " + log_dir + ": " + std::string(std::strerror(errno)) +
+                    " (fix: set TMPDIR to a writable directory)");
     const std::string log_path = log_template;
     int life[2], ready[2];
     if (::pipe2(life, O_CLOEXEC) != 0 || ::pipe(ready) != 0) {

@@ -5,7 +5,7 @@
 #
 # Usage: validation/reduced_model/make_truth.sh AUGER_EXE [WORK_DIR]
 #   AUGER_EXE  the built executable (e.g. build/release/auger)
-#   WORK_DIR   scratch for the cases and run folders (default /tmp/auger_truth); runs already done are reused
+#   WORK_DIR   scratch for the cases and run folders (default $TMPDIR/auger_truth); runs already done are reused
 # Environment: DURATION_S (simulated seconds per run, default 2.0), DESIGN (periodic|quick, default periodic),
 #   TRUTH (output table, default models/reduced/truth/coarse_spheres_periodic.csv),
 #   CARD (output card, default models/reduced/coarse_spheres_dem.toml), FIT_AUGER (executable for the fit, default
@@ -19,7 +19,7 @@
 # case name identifies the run and its card hashes are recorded.
 set -euo pipefail
 AUGER=$(readlink -f "${1:?usage: make_truth.sh AUGER_EXE [WORK_DIR]}")
-WORK=${2:-/tmp/auger_truth}
+WORK=${2:-${TMPDIR:-/tmp}/auger_truth}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 DURATION_S=${DURATION_S:-2.0}
 DESIGN=${DESIGN:-periodic}
@@ -123,7 +123,11 @@ hold=$(seq 4 4 "$n" | paste -sd, -)
 commit=${CODE_COMMIT:-$(git -C "$ROOT" rev-parse HEAD 2>/dev/null || echo unknown)}
 version=${CODE_VERSION:-$("$AUGER" --version 2>/dev/null | head -1 || echo unknown)}
 FIT_AUGER=$(readlink -f "${FIT_AUGER:-$AUGER}")  # the executable that fits (may differ from the DEM one)
-"$FIT_AUGER" reduced fit "$TRUTH" --base "$ROOT/models/reduced/coarse_spheres_periodic_base.toml" --out "$CARD" \
+# The card records the truth table's path relative to the repository (no machine path in a tracked card).
+CARD=$(realpath -m "$CARD"); WORK=$(realpath -m "$WORK")
+truth_rel=$(realpath -m --relative-to="$ROOT" "$TRUTH")
+cd "$ROOT"
+"$FIT_AUGER" reduced fit "$truth_rel" --base "$ROOT/models/reduced/coarse_spheres_periodic_base.toml" --out "$CARD" \
   --closure max_fill:fill_level \
   --closure volumetric_efficiency:speed:fill_level,friction_pp,friction_pw \
   --observe flow,fill --flow-sd 0.005 --fill-sd 0.01 ${hold:+--hold-out $hold} \

@@ -19,7 +19,7 @@
 # Runs already done (WORK_DIR/runs/NAME/run.csv) are reused; a log goes to WORK_DIR/make_truth.log.
 set -euo pipefail
 AUGER=$(readlink -f "${1:?usage: make_truth_wheat_flour.sh AUGER_EXE [WORK_DIR]}")
-WORK=${2:-/tmp/auger_truth_wheat}
+WORK=${2:-${TMPDIR:-/tmp}/auger_truth_wheat}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
 DESIGN="$ROOT/validation/reduced_model/wheat_flour_design.csv"
 CASE="$ROOT/models/cases/study_flood_slice.toml"
@@ -138,7 +138,11 @@ FIT_AUGER=$(readlink -f "${FIT_AUGER:-$AUGER}")
 # speed x mu_pw (21 coefficients). Stage 2's closure (no speed, no cube, no mu_pw x e_pp / mu_r,pp / e_pw) is in
 # git history (41ab940). CLOSURE overrides it.
 CLOSURE=${CLOSURE:-volumetric_efficiency:speed:restitution_pp,friction_pp,rolling_friction_pp,restitution_pw,friction_pw,rolling_friction_pw,surface_energy_pp_j_m2,friction_pw^2,friction_pw^3,friction_pw*restitution_pp,friction_pw*friction_pp,friction_pw*rolling_friction_pp,friction_pw*restitution_pw,friction_pw*rolling_friction_pw,friction_pw*surface_energy_pp_j_m2,rolling_friction_pw*friction_pp,rolling_friction_pw*surface_energy_pp_j_m2,friction_pp*surface_energy_pp_j_m2,speed*friction_pw}
-"$FIT_AUGER" reduced fit "$TRUTH" --base "$ROOT/models/reduced/wheat_flour_flood_base.toml" --out "$CARD" \
+# The card records the truth table's path relative to the repository (no machine path in a tracked card).
+CARD=$(realpath -m "$CARD"); WORK=$(realpath -m "$WORK")
+truth_rel=$(realpath -m --relative-to="$ROOT" "$TRUTH")
+cd "$ROOT"
+"$FIT_AUGER" reduced fit "$truth_rel" --base "$ROOT/models/reduced/wheat_flour_flood_base.toml" --out "$CARD" \
   --closure "$CLOSURE" --observe flow --flow-sd "${FLOW_SD:-0.003}" --hold-out "$hold" \
   --provenance "code_commit=$commit" --provenance "code_version=$version" \
   --provenance "dem_cases=study_flood_slice+wheat_flour_cg3mm=$case_hash with the --set overrides of validation/reduced_model/wheat_flour_design.csv (particles.density_kg_m3=$PARTICLE_DENSITY)" \

@@ -1,8 +1,8 @@
 // Validation of the reduced model against (1) the reference study's conveyor figures (section 3.2.1: pitch 0.1 m,
 // shaft 0.035 m, flight OD 0.12 m, tube ID 0.13 m, bulk density 500.13 kg/m^3, 0.805 kg/s at 100 r/min) as
-// recomputed in /work/shared/notes/physics-and-statistics.md, and (2) the continuum limit of the compartment chain:
-// the upwind finite-volume scheme must converge, at first order, to the closed-form solution of the 1-D transport
-// equation with first-order intake.
+// recomputed in the project's shared notes (../shared/notes/physics-and-statistics.md, beside the repository), and (2)
+// the continuum limit of the compartment chain: the upwind finite-volume scheme must converge, at first order, to the
+// closed-form solution of the 1-D transport equation with first-order intake.
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,7 +1,8 @@
 // Validation of the screening and steepest-ascent code against the reference study (wheat-flour screw conveyor,
 // "Calibration of Discrete Element Simulation Parameters for Powder Screw Conveying", Tables 2-5; the text is in
-// /work/shared/seeds/000_be65edce305e772e.txt, the transcriptions in plackett_burman.csv / steepest_ascent.csv,
-// see README.md). Every discrepancy asserted here is listed in docs/errata-screening.md.
+// the shared reference material beside the repository (../shared/seeds/000_be65edce305e772e.txt), the transcriptions in
+// plackett_burman.csv / steepest_ascent.csv, see README.md). Every discrepancy asserted here is listed in
+// docs/errata-screening.md.
 //
 // Tolerances: a printed value with d decimals is "consistent" when |recomputed − printed| <= 0.5·10^−d (its rounding);
 // a discrepancy is asserted as |recomputed − printed| > 0.5·10^−d.

@@ -2,7 +2,7 @@
 // The packed-bed benchmark of issue #3: monodisperse spheres (R = 1 mm, ρ = 1320 kg/m³, E = 1.5e8 Pa, ν = 0.25,
 // e = 0.3, μ = 0.5, JKR γ = 0.364 J/m²) on a jittered simple-cubic lattice of spacing 2.2 mm, x/y periodic,
 // frictional floor at z = 0, dt = 3.2e-6 s, skin 0.2 mm, settled under gravity. The same bed as
-// /work/shared/benchmarks/lammps/settle.in, so that `auger bench packed-bed` and LAMMPS time the same work.
+// validation/benchmarks/packed_bed/lammps/settle.in, so that `auger bench packed-bed` and LAMMPS time the same work.
 #include <cstddef>
 #include <cstdint>
 #include <functional>

@@ -5,8 +5,8 @@
 #
 # Usage: run_vs_lammps.sh [options]
 #   --auger PATH        auger executable (default: build/release/auger, else build/ci/auger)
-#   --inputs DIR        LAMMPS inputs settle.in and bench.in (default: /work/shared/benchmarks/lammps)
-#   --scratch DIR       work directory for LAMMPS data/logs and the auger bed cache (default: /tmp/auger-vs-lammps)
+#   --inputs DIR        LAMMPS inputs settle.in and bench.in (default: lammps/ beside this script)
+#   --scratch DIR       work directory for LAMMPS data/logs and the auger bed cache (default: $TMPDIR/auger-vs-lammps)
 #   --sizes "20k 100k"  beds (20k = 32x32x20, 100k = 71x71x20)
 #   --models "hertz jkr"
 #   --threads "1 2"     OpenMP threads for auger = MPI ranks for LAMMPS
@@ -24,7 +24,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 root="$(cd "$here/../../.." && pwd)"
 auger=""
-inputs="/work/shared/benchmarks/lammps"
+inputs="$here/lammps"
 scratch="${TMPDIR:-/tmp}/auger-vs-lammps"
 sizes="20k 100k"
 models="hertz jkr"
