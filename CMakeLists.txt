@@ -28,6 +28,10 @@ find_package(LibCSV REQUIRED)
 find_package(Threads REQUIRED)
 find_package(MPI REQUIRED COMPONENTS CXX)  # campaigns under mpirun (src/pipeline/mpi_executor.cpp only)
 
+include(GNUInstallDirs)
+# Installed layout (docs/install.md): cards in share/auger/models, found at run time relative to bin/auger.
+set(AUGER_INSTALL_MODELSDIR "${CMAKE_INSTALL_DATADIR}/auger/models")
+set(AUGER_INSTALL_FULL_MODELSDIR "${CMAKE_INSTALL_FULL_DATADIR}/auger/models")
 include(AugerHelpers)
 
 add_subdirectory(src/core)

@@ -8,6 +8,7 @@
 #include "auger/io/atomic_file.hpp"
 #include "auger/pipeline/campaign.hpp"
 #include "auger/pipeline/model_evaluators.hpp"
+#include "auger/pipeline/models_dir.hpp"
 
 namespace auger::pipeline {
 
@@ -263,8 +264,6 @@ std::unique_ptr<Evaluator> make_evaluator(const CampaignCard& card) {
   return std::make_unique<AnalyticEvaluator>(name.str(), f, c.analytic_noise_sd);
 }
 
-std::filesystem::path builtin_campaign_card() {
-  return std::filesystem::path(AUGER_MODELS_DIR) / "campaigns" / "analytic_demo.toml";
-}
+std::filesystem::path builtin_campaign_card() { return models_dir() / "campaigns" / "analytic_demo.toml"; }
 
 }  // namespace auger::pipeline

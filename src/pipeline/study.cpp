@@ -16,6 +16,7 @@
 #include "auger/pipeline/campaign.hpp"
 #include "auger/pipeline/dem_case.hpp"
 #include "auger/pipeline/model_evaluators.hpp"
+#include "auger/pipeline/models_dir.hpp"
 #include "auger/pipeline/stats_report.hpp"
 #include "auger/pipeline/study.hpp"
 #include "auger/stats/anova.hpp"
@@ -645,8 +646,6 @@ StudyOutcome run_study(const StudyOptions& options) {
 namespace auger::pipeline {
 
 namespace {
-
-fs::path models_dir() { return fs::path(AUGER_MODELS_DIR); }
 
 Json number_map(const std::map<std::string, double>& m) {
   Json j = Json::object();

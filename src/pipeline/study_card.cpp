@@ -1,5 +1,6 @@
 #include <limits>
 
+#include "auger/pipeline/models_dir.hpp"
 #include "auger/pipeline/study.hpp"
 
 namespace auger::pipeline {
@@ -84,8 +85,6 @@ const io::TableSpec& study_card_spec() {
   return spec;
 }
 
-std::filesystem::path builtin_study_card() {
-  return std::filesystem::path(AUGER_MODELS_DIR) / "studies" / "wheat_flour_reference" / "study.toml";
-}
+std::filesystem::path builtin_study_card() { return models_dir() / "studies" / "wheat_flour_reference" / "study.toml"; }
 
 }  // namespace auger::pipeline
