@@ -15,11 +15,14 @@ option(AUGER_WERROR "Treat warnings as errors" OFF)
 option(AUGER_FUZZ "Build libFuzzer targets (clang)" OFF)
 
 # --- Required dependencies (all Debian packages; see docs/dependencies.md) ---------------------------
+# The component lists are reused by the installed augerConfig.cmake (cmake/augerConfig.cmake.in).
+set(AUGER_SUNDIALS_COMPONENTS cvodes nvecserial sunlinsoldense sunlinsolband sunmatrixdense sunmatrixband)
+set(AUGER_VTK_COMPONENTS CommonCore CommonDataModel IOXML  # XML output (src/io/vtk_writer.cpp)
+    RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType IOImage FiltersSources FiltersCore)  # PNG snapshots (src/io/vtk_render.cpp)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunlinsoldense sunlinsolband sunmatrixdense sunmatrixband)
+find_package(SUNDIALS 6 REQUIRED COMPONENTS ${AUGER_SUNDIALS_COMPONENTS})
 find_package(GSL REQUIRED)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOXML  # XML output (src/io/vtk_writer.cpp)
-             RenderingCore RenderingOpenGL2 RenderingAnnotation RenderingFreeType IOImage FiltersSources FiltersCore)  # PNG snapshots (src/io/vtk_render.cpp)
+find_package(VTK 9 REQUIRED COMPONENTS ${AUGER_VTK_COMPONENTS})
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(tomlplusplus 3 REQUIRED)
@@ -42,6 +45,8 @@ add_subdirectory(src/reduced)
 add_subdirectory(src/calib)
 add_subdirectory(src/pipeline)
 add_subdirectory(src/cli)
+
+include(AugerInstall)  # cmake --install and the exported CMake package (docs/install.md)
 
 if(AUGER_BUILD_TESTS)
   enable_testing()

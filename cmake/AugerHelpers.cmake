@@ -11,22 +11,32 @@ endif()
 
 # auger_add_module(NAME SOURCES ... DEPS ... [PRIVATE_DEPS ...])
 # Creates library auger_<NAME> with ALIAS auger::<NAME>; public headers live in include/auger/<NAME>/.
+# The library is installed and exported as auger::<NAME> too (cmake/AugerInstall.cmake, global property
+# AUGER_MODULES); the project's warning options stay in the build tree.
 function(auger_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PRIVATE_DEPS" ${ARGN})
+  set_property(GLOBAL APPEND PROPERTY AUGER_MODULES auger_${name})
   if(NOT ARG_SOURCES)
     # A module whose sources have not landed yet: header-only interface so dependants still configure.
     add_library(auger_${name} INTERFACE)
     add_library(auger::${name} ALIAS auger_${name})
-    target_include_directories(auger_${name} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+    target_include_directories(auger_${name} INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                       $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
     target_link_libraries(auger_${name} INTERFACE ${ARG_DEPS})
+    set_target_properties(auger_${name} PROPERTIES EXPORT_NAME ${name})
     return()
   endif()
   add_library(auger_${name} STATIC ${ARG_SOURCES})
   add_library(auger::${name} ALIAS auger_${name})
   target_include_directories(auger_${name} PUBLIC
-    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
-  target_link_libraries(auger_${name} PUBLIC ${ARG_DEPS} PRIVATE auger_project_options ${ARG_PRIVATE_DEPS})
-  set_target_properties(auger_${name} PROPERTIES OUTPUT_NAME auger_${name} POSITION_INDEPENDENT_CODE ON)
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_link_libraries(auger_${name} PUBLIC ${ARG_DEPS}
+                        PRIVATE $<BUILD_INTERFACE:auger_project_options> ${ARG_PRIVATE_DEPS})
+  if(AUGER_SANITIZE)  # an installed sanitized library needs the sanitizer runtimes wherever it is linked
+    target_link_options(auger_${name} INTERFACE $<INSTALL_INTERFACE:-fsanitize=address,undefined>)
+  endif()
+  set_target_properties(auger_${name} PROPERTIES OUTPUT_NAME auger_${name} EXPORT_NAME ${name}
+                                                 POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
 # auger_add_test(NAME SOURCES ... DEPS ... [LABELS ...])
