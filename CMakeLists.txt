@@ -47,6 +47,7 @@ add_subdirectory(src/pipeline)
 add_subdirectory(src/cli)
 
 include(AugerInstall)  # cmake --install and the exported CMake package (docs/install.md)
+include(AugerPackage)  # cpack -G DEB
 
 if(AUGER_BUILD_TESTS)
   enable_testing()

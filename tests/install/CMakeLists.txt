@@ -13,3 +13,7 @@ add_test(NAME Install.RelocatedPrefixRunsTheStudy
 set_tests_properties(Install.PrefixHasTheLayout PROPERTIES FIXTURES_SETUP auger_installed LABELS validation TIMEOUT 300)
 set_tests_properties(Install.ConsumerFindsThePackage Install.RelocatedPrefixRunsTheStudy PROPERTIES
                      FIXTURES_REQUIRED auger_installed LABELS validation TIMEOUT 300)
+# cpack -G DEB and the auger package's Depends against the libraries the executable links (tests/install/deb_depends.sh).
+add_test(NAME Install.DebDependsOnTheLinkedLibraries
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/deb_depends.sh" "${PROJECT_BINARY_DIR}" "${PROJECT_BINARY_DIR}/deb-test")
+set_tests_properties(Install.DebDependsOnTheLinkedLibraries PROPERTIES LABELS validation TIMEOUT 300)
