@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "auger/core/error.hpp"
+#include "auger/core/speed_list.hpp"
 #include "auger/core/text.hpp"
 #include "auger/pipeline/dem_case.hpp"
 #include "command.hpp"
@@ -109,15 +110,7 @@ void run_dem(const DemRunCliOptions& o) {
 
 void run_sweep(const DemSweepCliOptions& o) {
   const pipeline::DemCase c = pipeline::load_dem_case(o.card, parse_sets(o.sets));
-  std::vector<double> rpms;
-  for (const auto& item : split_list(o.rpms)) {
-    double v = 0.0;
-    if (!parse_finite_double(item, v) || !(v > 0.0)) {
-      throw InputError("--rpm", "'" + item + "' is not a positive speed", "give speeds like --rpm 60,80,100,120,140");
-    }
-    rpms.push_back(v);
-  }
-  if (rpms.empty()) throw InputError("--rpm", "no speed given", "give speeds like --rpm 60,80,100,120,140");
+  const std::vector<double> rpms = parse_speed_list_rpm(o.rpms);
   pipeline::DemSweepOptions opts;
   opts.out_dir = o.out;
   opts.jobs = o.jobs;
@@ -207,7 +200,9 @@ const CommandRegistrar reg(60, [](CLI::App& app) {
     CLI::App* cmd = dem->add_subcommand(
         "sweep", "Run a case at several screw speeds (parallel runs); writes sweep.csv, sweep.json and a PNG chart");
     cmd->add_option("case", o->card, "case card (models/cases/*.toml)")->required()->check(CLI::ExistingFile);
-    cmd->add_option("--rpm", o->rpms, "comma-separated speeds [r/min], e.g. 60,80,100,120,140")->required();
+    cmd->add_option("--rpm", o->rpms,
+                    "speeds [r/min]: a list 60,80,100,120,140, a range START:STOP:STEP such as 60:140:20, or both")
+        ->required();
     cmd->add_option("--jobs", o->jobs, "runs at the same time (each deterministic; default 1)")
         ->check(CLI::Range(1, 64))->capture_default_str();
     cmd->add_option("--threads", o->threads,

@@ -14,6 +14,7 @@
 #include "auger/calib/discrepancy_synth.hpp"
 #include "auger/calib/model_card.hpp"
 #include "auger/core/error.hpp"
+#include "auger/core/speed_list.hpp"
 #include "auger/core/text.hpp"
 #include "auger/io/atomic_file.hpp"
 #include "auger/io/chart.hpp"
@@ -432,30 +433,6 @@ struct SynthCliOptions {
   std::string format = "text";
 };
 
-/// "60,80,100" or "60:140:20".
-std::vector<double> parse_speed_list(const std::string& spec) {
-  std::vector<double> out;
-  for (const auto& piece : split(spec, ',')) {
-    const auto parts = split(piece, ':', false);
-    std::vector<double> v;
-    for (const auto& p : parts) {
-      double x = 0;
-      if (!parse_finite_double(p, x))
-        throw InputError("--rpm " + spec, "'" + p + "' is not a number", "write speeds as 60,80,100 or 60:140:20");
-      v.push_back(x);
-    }
-    if (v.size() == 1) {
-      out.push_back(v[0]);
-    } else if (v.size() == 3 && v[2] > 0 && v[1] >= v[0] && (v[1] - v[0]) / v[2] < 1000) {
-      const auto steps = static_cast<long>(std::floor((v[1] - v[0]) / v[2] + 1e-9));  // < 1000 by the test above
-      for (long k = 0; k <= steps; ++k) out.push_back(v[0] + static_cast<double>(k) * v[2]);
-    } else {
-      throw InputError("--rpm " + spec, "'" + piece + "' is neither a speed nor START:STOP:STEP", "e.g. --rpm 60:140:20");
-    }
-  }
-  return out;
-}
-
 /// FILE.csv -> FILE.truth.json (any other name: NAME.truth.json).
 fs::path truth_path(const fs::path& csv) {
   fs::path t = csv;
@@ -495,7 +472,7 @@ void run_synth(const SynthCliOptions& o) {
   spec.magnitude = o.magnitude;
   spec.critical_froude = o.critical_froude;
   spec.noise_sd_kg_s = o.noise_sd;
-  if (!o.rpm.empty()) spec.speeds_rpm = parse_speed_list(o.rpm);
+  if (!o.rpm.empty()) spec.speeds_rpm = parse_speed_list_rpm(o.rpm);
   spec.replicates = o.replicates;
   spec.covariates = split_list(o.covariates);
   spec.seed = o.seed;

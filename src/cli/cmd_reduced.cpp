@@ -10,6 +10,7 @@
 #include "auger/core/error.hpp"
 #include "auger/core/math.hpp"
 #include "auger/core/sha256.hpp"
+#include "auger/core/speed_list.hpp"
 #include "auger/core/text.hpp"
 #include "auger/io/atomic_file.hpp"
 #include "auger/io/chart.hpp"
@@ -24,32 +25,6 @@ namespace auger::cli {
 namespace {
 
 using pipeline::fmt;
-
-/// "60:140:20" (start:stop:step, inclusive) or "60,80,100".
-std::vector<double> parse_speeds(const std::string& spec) {
-  std::vector<double> out;
-  auto number = [&](const std::string& s) {
-    double v = 0;
-    if (!parse_finite_double(s, v))
-      throw InputError("--rpm " + spec, "'" + s + "' is not a number", "write speeds as 60:140:20 or 60,80,100");
-    return v;
-  };
-  if (spec.find(':') != std::string::npos) {
-    const auto p = split(spec, ':', false);
-    if (p.size() != 3) throw InputError("--rpm " + spec, "a range is written START:STOP:STEP", "e.g. --rpm 60:140:20");
-    const double a = number(p[0]), b = number(p[1]), h = number(p[2]);
-    if (!(h > 0) || b < a) throw InputError("--rpm " + spec, "the range needs STEP > 0 and STOP >= START", "e.g. --rpm 60:140:20");
-    const auto n = static_cast<long>(std::floor((b - a) / h + 1e-9));
-    if (n > 10000) throw InputError("--rpm " + spec, "more than 10000 speeds", "use a larger step");
-    for (long i = 0; i <= n; ++i) out.push_back(a + static_cast<double>(i) * h);
-  } else {
-    for (const auto& s : split_list(spec)) out.push_back(number(s));
-  }
-  if (out.empty()) throw InputError("--rpm", "no speeds given", "e.g. --rpm 60:140:20");
-  for (double v : out)
-    if (v <= 0) throw InputError("--rpm " + spec, "speed " + fmt(v) + " r/min is not positive", "give speeds above 0");
-  return out;
-}
 
 /// --set NAME=VALUE: a model parameter or one of the card's contact inputs (see calib::resolve_card_parameters).
 std::vector<std::pair<std::string, double>> parse_settings(const std::vector<std::string>& sets) {
@@ -110,7 +85,7 @@ std::vector<double> cell_positions_m(const reduced::ReducedModelParameters& p, E
 void run_predict(const ReducedCliOptions& o) {
   require_charts(o);
   const auto p = load_parameters(o);
-  const auto speeds = parse_speeds(o.rpm);
+  const auto speeds = parse_speed_list_rpm(o.rpm);
   io::CsvWriter w({"rpm", "mass_flow_kg_s", "full_fill_capacity_kg_s", "conveying_fill", "axial_velocity_m_s",
                    "mean_residence_time_s", "backflow_kg_s", "froude"});
   io::Json rows = io::Json::array(), profiles = io::Json::array();
@@ -166,7 +141,7 @@ void run_transient(const ReducedCliOptions& o) {
   require_charts(o);
   const auto p = load_parameters(o);
   reduced::SpeedSchedule schedule;
-  const auto first = parse_speeds(o.rpm);
+  const auto first = parse_speed_list_rpm(o.rpm);
   if (first.size() != 1) throw InputError("--rpm " + o.rpm, "a transient starts at one speed", "e.g. --rpm 100 --step 20:140");
   schedule.start_times_s = {0.0};
   schedule.speeds_rpm = {first.front()};
@@ -540,7 +515,9 @@ const CommandRegistrar reg(40, [](CLI::App& app) {
     auto o = std::make_shared<ReducedCliOptions>();
     CLI::App* cmd = red->add_subcommand("predict", "Steady mass flow (and fill, residence time, back-flow) at each speed");
     cmd->add_option("card", o->card, "reduced-model card (e.g. models/reduced/wheat_flour_default.toml)")->required()->check(CLI::ExistingFile);
-    cmd->add_option("--rpm", o->rpm, "speeds: START:STOP:STEP or a comma list")->capture_default_str();
+    cmd->add_option("--rpm", o->rpm,
+                    "speeds [r/min]: a list 60,80,100, a range START:STOP:STEP such as 60:140:20, or both")
+        ->capture_default_str();
     cmd->add_option("--set", o->sets, "override a model parameter or set a contact input of a calibrated card, NAME=VALUE (repeat)");
     cmd->add_option("--chart", o->chart, "also draw mass flow vs speed to this PNG");
     cmd->add_option("--out", o->out_dir, "also write predictions.csv/.json, fill_profile.csv (fill per cell and speed) and the "

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "auger/core/error.hpp"
+#include "auger/core/speed_list.hpp"
 #include "auger/core/text.hpp"
 #include "auger/io/atomic_file.hpp"
 #include "auger/io/json.hpp"
@@ -26,17 +27,6 @@ struct StudyCliOptions {
   OutputOptions output;
 };
 
-std::vector<double> speeds(const std::string& text) {
-  std::vector<double> v;
-  for (const auto& s : split_list(text)) {
-    double x = 0;
-    if (!parse_finite_double(s, x) || x <= 0)
-      throw InputError("--dem-rpm " + text, "'" + s + "' is not a positive speed", "e.g. --dem-rpm 60,100,140");
-    v.push_back(x);
-  }
-  return v;
-}
-
 const CommandRegistrar reg(10, [](CLI::App& app) {
   auto o = std::make_shared<StudyCliOptions>();
   CLI::App* cmd = app.add_subcommand(
@@ -51,7 +41,8 @@ const CommandRegistrar reg(10, [](CLI::App& app) {
   cmd->add_option("--campaign", o->campaign, "campaign card (default: models/campaigns/wheat_flour_study.toml)")->check(CLI::ExistingFile);
   cmd->add_option("--case", o->dem_case, "DEM case of the density, verification and sweep runs (default: the campaign card's [dem] case, models/cases/study_flood_slice.toml)")
       ->check(CLI::ExistingFile);
-  cmd->add_option("--dem-rpm", o->dem_rpm, "DEM sweep speeds, comma-separated (default 60,100,140; quick 100,140)");
+  cmd->add_option("--dem-rpm", o->dem_rpm,
+                  "DEM sweep speeds [r/min], a list or START:STOP:STEP as --rpm (default 60,100,140; quick 100,140)");
   cmd->add_option("--jobs", o->jobs, "design points evaluated at the same time")->check(CLI::Range(1, 1024))->capture_default_str();
   cmd->add_option("--vtk-every", o->vtk_every, "VTK frame of the verification run every n-th output step (0: none)")
       ->check(CLI::Range(0, 1000000))->capture_default_str();
@@ -80,7 +71,7 @@ const CommandRegistrar reg(10, [](CLI::App& app) {
     opt.dem_case = o->dem_case;
     opt.backend = o->backend;
     opt.quick = o->quick;
-    if (!o->dem_rpm.empty()) opt.dem_sweep_rpm = speeds(o->dem_rpm);
+    if (!o->dem_rpm.empty()) opt.dem_sweep_rpm = parse_speed_list_rpm(o->dem_rpm, "--dem-rpm");
     opt.jobs = o->jobs;
     opt.vtk_every = o->vtk_every;
     opt.charts = !o->no_charts;
