@@ -41,9 +41,9 @@ fs::path resolve_models_dir(const ModelsDirSearch& search) {
                      "point AUGER_MODELS_DIR at a directory of model cards (an installation's share/auger/models or a "
                      "source tree's models/), or unset it");
   }
-  const fs::path installed = search.executable.empty()
-                                 ? fs::path{}
-                                 : (search.executable.parent_path() / search.installed_relative).lexically_normal();
+  fs::path installed;  // not const, so that returning it moves
+  if (!search.executable.empty())
+    installed = (search.executable.parent_path() / search.installed_relative).lexically_normal();
   if (is_existing_directory(installed)) return installed;
   const bool in_build_tree = lies_within(search.executable, search.build_dir);
   if (in_build_tree && is_existing_directory(search.source_models)) return search.source_models;

@@ -33,16 +33,26 @@ depends_names=$(sed 's/([^)]*)//g; s/|/,/g' <<<"$depends" | tr ',' '\n' | tr -d 
 exe="$build/auger"
 needed=$(readelf -d "$exe" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p')
 [[ -n "$needed" ]] || fail "readelf found no NEEDED entry in $exe"
+# ldd's path of each NEEDED library, and the paths dpkg may have registered it under (merged /usr: /lib or /usr/lib).
+declare -A candidates
+all=()
 for soname in $needed; do
   path=$(ldd "$exe" | awk -v s="$soname" '$1 == s { print $3 }')
   [[ -n "$path" ]] || { fail "ldd does not resolve $soname"; continue; }
   real=$(readlink -f "$path")
+  candidates[$soname]="$path $real /usr$path ${path#/usr} /usr$real ${real#/usr}"
+  read -r -a more <<<"${candidates[$soname]}"
+  all+=("${more[@]}")
+done
+# One dpkg -S for every path (it reads the whole database each time): lines "package[:arch]: path".
+owners=$(dpkg -S "${all[@]}" 2>/dev/null | grep -v '^diversion' || true)
+for soname in "${!candidates[@]}"; do
   pkg=""
-  # merged /usr: dpkg may have registered the file under /lib or /usr/lib
-  for candidate in "$path" "$real" "/usr$path" "${path#/usr}" "/usr$real" "${real#/usr}"; do
-    pkg=$(dpkg -S "$candidate" 2>/dev/null | grep -v '^diversion' | head -1 | cut -d: -f1) && [[ -n "$pkg" ]] && break
+  for candidate in ${candidates[$soname]}; do
+    pkg=$(awk -v p="$candidate" '{ f = $NF } f == p { split($1, a, ":"); print a[1]; exit }' <<<"$owners")
+    [[ -n "$pkg" ]] && break
   done
-  [[ -n "$pkg" ]] || { fail "no Debian package ships $path ($soname)"; continue; }
+  [[ -n "$pkg" ]] || { fail "no Debian package ships ${candidates[$soname]%% *} ($soname)"; continue; }
   if grep -qxF -- "$pkg" <<<"$depends_names"; then
     echo "  $soname -> $pkg: in Depends"
   else
