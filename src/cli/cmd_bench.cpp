@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "auger/core/error.hpp"
+#include "auger/dem/contact/registry.hpp"
 #include "auger/dem/packed_bed.hpp"
 #include "command.hpp"
 
@@ -64,8 +65,7 @@ void run_packed_bed(const BenchPackedBedOptions& o) {
   dem::PackedBedBenchmarkOptions b;
   b.spec.particles = o.particles;
   b.spec.model = o.model == "jkr" ? dem::PackedBedModel::jkr : dem::PackedBedModel::hertz;
-  b.spec.tangential =
-      o.tangential == "mindlin_deresiewicz" ? dem::TangentialLaw::mindlin_deresiewicz : dem::TangentialLaw::mindlin;
+  b.spec.tangential = dem::contact::law_from_name<dem::TangentialLaw>(o.tangential, "bench packed-bed --tangential");
   b.spec.seed = o.seed;
   b.spec.keep_pair_forces = o.keep_pair_forces;
   const dem::PackedBedLattice lattice = dem::packed_bed_lattice(o.particles);  // InputError for a bad count

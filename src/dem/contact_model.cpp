@@ -82,6 +82,9 @@ PairModel build_pair_model(const ContactModelChoice& choice, const Material& mat
   // Force-loop constants (see PairModel).
   model.damping_prefactor = choice.damping == DampingLaw::none ? 0.0 : -2.0 * std::sqrt(5.0 / 6.0) * model.beta;
   model.tangential_damping_factor = std::sqrt(4.0 * model.g_eff_pa / model.e_eff_pa);
+  model.four_thirds_e_eff_pa = 4.0 / 3.0 * model.e_eff_pa;
+  model.two_e_eff_pa = 2.0 * model.e_eff_pa;
+  model.eight_g_eff_pa = 8.0 * model.g_eff_pa;
   if (model.gamma_j_m2 > 0.0) {
     const double gamma = model.gamma_j_m2, e = model.e_eff_pa, pi = std::numbers::pi;
     model.jkr_c = std::sqrt(4.0 * pi * gamma / e);

@@ -23,10 +23,9 @@ BatchLaw batch_law(const PairModel& model) noexcept {
 
 BatchConstants batch_constants(const PairModel& model, double dt_s) noexcept {
   BatchConstants c;
-  // The same products as evaluate_contact's left-to-right expressions (4.0 / 3.0 * E * a * δ, 2.0 * E * a, ...).
-  c.four_thirds_e_eff_pa = 4.0 / 3.0 * model.e_eff_pa;
-  c.two_e_eff_pa = 2.0 * model.e_eff_pa;
-  c.eight_g_eff_pa = 8.0 * model.g_eff_pa;
+  c.four_thirds_e_eff_pa = model.four_thirds_e_eff_pa;
+  c.two_e_eff_pa = model.two_e_eff_pa;
+  c.eight_g_eff_pa = model.eight_g_eff_pa;
   c.damping_prefactor = model.damping_prefactor;
   c.tangential_damping_factor = model.tangential_damping_factor;
   c.friction = model.friction;
@@ -71,60 +70,38 @@ AUGER_BATCH_INLINE LaneKinematics lane_normal_and_velocity(const PairBatch& b, s
   return k;
 }
 
-// Damping, the Mindlin spring with its Coulomb cap, the force on i and the lever torques, from the contact
-// radius a, the elastic normal force and the force that caps friction (evaluate_contact after the normal law).
+// Damping, the Mindlin spring with its Coulomb cap, the force on i and the lever torques, from the normal law's
+// result (evaluate_contact after the normal law, through the same kernels).
+template <bool Cohesive, bool ThorntonCap>
 AUGER_BATCH_INLINE void lane_damping_tangential_and_output(const BatchConstants& c, PairBatch& b, std::size_t l,
-                                                           const LaneKinematics& k, double m_eff, double a,
-                                                           double elastic, double cap_normal) noexcept {
-  const double nx = k.nx, ny = k.ny, nz = k.nz, ux = k.ux, uy = k.uy, uz = k.uz;
-  const double v_n = ux * nx + uy * ny + uz * nz;
-  const double eta_n = c.damping_prefactor * std::sqrt(c.two_e_eff_pa * a * m_eff);
-  const double f_n = elastic - eta_n * v_n;
-  cap_normal = cap_normal < 0.0 ? 0.0 : cap_normal;
-  // rotate_onto_tangent_plane (contact_laws.hpp), its early returns as selects.
-  double xx = b.spring_x[l], xy = b.spring_y[l], xz = b.spring_z[l];
-  const double out_of_plane = nx * xx + ny * xy + nz * xz;
-  const double px = xx - nx * out_of_plane, py = xy - ny * out_of_plane, pz = xz - nz * out_of_plane;
-  const double in_plane2 = px * px + py * py + pz * pz;
-  const double ratio = out_of_plane * out_of_plane / in_plane2;
-  const double stretch = ratio < 1e-8 ? 1.0 + 0.5 * ratio : std::sqrt(1.0 + ratio);
-  const bool rotate = out_of_plane != 0.0;
-  const bool rescale = in_plane2 > 0.0;
-  xx = rotate ? (rescale ? px * stretch : px) : xx;
-  xy = rotate ? (rescale ? py * stretch : py) : xy;
-  xz = rotate ? (rescale ? pz * stretch : pz) : xz;
-  // Spring increment, F_t = −8G*a ξ − η_t v_t, Coulomb cap μ·F_cap keeping only the spring that carries it.
-  const double vtx = ux - nx * v_n, vty = uy - ny * v_n, vtz = uz - nz * v_n;
-  const double dt = c.dt_s;
-  xx += vtx * dt;
-  xy += vty * dt;
-  xz += vtz * dt;
-  const double s_t = c.eight_g_eff_pa * a;
-  const double eta_t = eta_n * c.tangential_damping_factor;
-  double ftx = xx * -s_t - eta_t * vtx, fty = xy * -s_t - eta_t * vty, ftz = xz * -s_t - eta_t * vtz;
-  const double limit = c.friction * cap_normal;
-  const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-  const bool sliding = ft2 > limit * limit;
-  const double scale = limit / std::sqrt(ft2);
-  ftx = sliding ? ftx * scale : ftx;
-  fty = sliding ? fty * scale : fty;
-  ftz = sliding ? ftz * scale : ftz;
-  const double back = -1.0 / s_t;
-  const bool stiff = s_t > 0.0;
-  b.spring_x[l] = sliding ? (stiff ? ftx * back : 0.0) : xx;
-  b.spring_y[l] = sliding ? (stiff ? fty * back : 0.0) : xy;
-  b.spring_z[l] = sliding ? (stiff ? ftz * back : 0.0) : xz;
+                                                           const LaneKinematics& k, double m_eff, double r_eff,
+                                                           const contact::NormalForce& normal) noexcept {
+  const Vec3 n{k.nx, k.ny, k.nz}, u{k.ux, k.uy, k.uz};
+  const double a = normal.contact_radius_m;
+  const double v_n = dot(u, n);
+  const double eta_n = contact::normal_damping_coefficient(c.damping_prefactor, c.two_e_eff_pa, a, m_eff);
+  const double f_n = normal.elastic_n - eta_n * v_n;
+  const double cap_normal =
+      contact::friction_cap_normal(normal, Cohesive, ThorntonCap, c.cap_offset_per_radius, r_eff);
+  Vec3 spring = contact::rotated_onto_tangent_plane(Vec3{b.spring_x[l], b.spring_y[l], b.spring_z[l]}, n);
+  const Vec3 v_t = u - n * v_n;
+  const Vec3 f_t = contact::mindlin_spring_force(spring, v_t, c.dt_s, c.eight_g_eff_pa * a,
+                                                 eta_n * c.tangential_damping_factor, c.friction * cap_normal);
+  b.spring_x[l] = spring.x;
+  b.spring_y[l] = spring.y;
+  b.spring_z[l] = spring.z;
   // Force on i, and the torques −l_i n × F_t and −l_j n × F_t.
-  b.fx[l] = nx * f_n + ftx;
-  b.fy[l] = ny * f_n + fty;
-  b.fz[l] = nz * f_n + ftz;
-  const double qx = ny * ftz - nz * fty, qy = nz * ftx - nx * ftz, qz = nx * fty - ny * ftx;
-  b.tix[l] = qx * -k.lever_i;
-  b.tiy[l] = qy * -k.lever_i;
-  b.tiz[l] = qz * -k.lever_i;
-  b.tjx[l] = qx * -k.lever_j;
-  b.tjy[l] = qy * -k.lever_j;
-  b.tjz[l] = qz * -k.lever_j;
+  const Vec3 f = n * f_n + f_t;
+  b.fx[l] = f.x;
+  b.fy[l] = f.y;
+  b.fz[l] = f.z;
+  const Vec3 q = cross(n, f_t);
+  b.tix[l] = q.x * -k.lever_i;
+  b.tiy[l] = q.y * -k.lever_i;
+  b.tiz[l] = q.z * -k.lever_i;
+  b.tjx[l] = q.x * -k.lever_j;
+  b.tjy[l] = q.y * -k.lever_j;
+  b.tjz[l] = q.z * -k.lever_j;
 }
 
 AUGER_BATCH_INLINE void hertz_mindlin_lanes(const BatchConstants& c, PairBatch& b, std::size_t count) noexcept {
@@ -140,11 +117,10 @@ AUGER_BATCH_INLINE void hertz_mindlin_lanes(const BatchConstants& c, PairBatch& 
     const double inverse_sums = 1.0 / (contact_distance * mass_sum);
     const double r_eff = radius_product * mass_sum * inverse_sums;
     const double m_eff = mi * mj * contact_distance * inverse_sums;
-    // Hertz: a = √(R*δ), F = (4/3)E*·a·δ; no contact (history reset) at δ <= 0.
-    b.state[l] = !(k.overlap <= 0.0) ? lane_contact : lane_separated;
-    const double a = std::sqrt(r_eff * k.overlap);
-    const double elastic = c.four_thirds_e_eff_pa * a * k.overlap;
-    lane_damping_tangential_and_output(c, b, l, k, m_eff, a, elastic, elastic);
+    // Hertz; no contact (history reset) at δ <= 0.
+    b.state[l] = contact::hertz_state(k.overlap);
+    const contact::NormalForce normal = contact::hertz_normal(k.overlap, r_eff, c.four_thirds_e_eff_pa);
+    lane_damping_tangential_and_output<false, true>(c, b, l, k, m_eff, r_eff, normal);
   }
 }
 
@@ -161,14 +137,10 @@ AUGER_BATCH_INLINE void jkr_force_lanes(const BatchConstants& c, PairBatch& b, s
     const double radius_product = b.radius_i[l] * b.radius_j[l];
     const double inverse_all = 1.0 / (radius_product * contact_distance * (mi + mj));
     const double m_eff = mi * mj * radius_product * contact_distance * inverse_all;
-    const double x = b.sqrt_radius[l];
-    const double a = x * x;
-    b.contact_radius[l] = a;
-    const double repulsive = c.four_thirds_e_eff_pa * a * a * a * b.inverse_r_eff[l];
-    const double elastic = repulsive - c.jkr_adhesion_coefficient * a * x;
-    const double offset_cap = elastic + c.cap_offset_per_radius * b.r_eff[l];
-    const double cap_normal = ThorntonCap ? offset_cap : repulsive;
-    lane_damping_tangential_and_output(c, b, l, k, m_eff, a, elastic, cap_normal);
+    const contact::NormalForce normal =
+        contact::jkr_normal(b.sqrt_radius[l], b.inverse_r_eff[l], c.four_thirds_e_eff_pa, c.jkr_adhesion_coefficient);
+    b.contact_radius[l] = normal.contact_radius_m;
+    lane_damping_tangential_and_output<true, ThorntonCap>(c, b, l, k, m_eff, b.r_eff[l], normal);
   }
 }
 
@@ -189,16 +161,17 @@ AUGER_BATCH_INLINE void jkr_mindlin_lanes(const BatchConstants& c, PairBatch& b,
     b.inverse_r_eff[l] = contact_distance * contact_distance * mass_sum * inverse_all;
     b.overlap[l] = overlap;
     const double cbrt_r = b.cbrt_r_eff[l];
-    const bool untouched = b.history_touching[l] == 0 && overlap < 0.0;
-    const bool separated = !untouched && overlap < c.break_off_coefficient * cbrt_r;
-    b.state[l] = untouched ? lane_untouched : (separated ? lane_separated : lane_contact);
+    const contact::ContactState state =
+        contact::jkr_state(b.history_touching[l] != 0, overlap, c.break_off_coefficient * cbrt_r);
+    b.state[l] = state;
     const double x_turn = c.jkr_turn_coefficient * cbrt_r;
     const double guess = b.contact_radius[l];
     const double x = guess > 0.0 ? std::sqrt(guess) : 0.0;
-    const bool fallback = !untouched && !separated && !(x >= 1.001 * x_turn);
+    const bool solve = state == contact::state_contact;
+    const bool fallback = solve && contact::jkr_needs_fresh_start(x, x_turn);
     b.sqrt_radius[l] = x;
     b.sqrt_turn[l] = x_turn;
-    b.solving[l] = (!untouched && !separated) ? (fallback ? 2 : 1) : 0;
+    b.solving[l] = solve ? (fallback ? 2 : 1) : 0;
     any_fallback |= fallback ? 1 : 0;
   }
   // A start above the root where the last radius is no good (fresh contacts): one cube root each.
@@ -206,8 +179,7 @@ AUGER_BATCH_INLINE void jkr_mindlin_lanes(const BatchConstants& c, PairBatch& b,
     for (std::size_t l = 0; l < count; ++l) {
       if (b.solving[l] != 2) continue;
       b.solving[l] = 1;
-      const double r = b.r_eff[l];
-      b.sqrt_radius[l] = std::max(std::cbrt(2.0 * c.jkr_c * r), std::sqrt(std::sqrt(2.0 * r * std::abs(b.overlap[l]))));
+      b.sqrt_radius[l] = contact::jkr_newton_start(b.overlap[l], b.r_eff[l], c.jkr_c);
     }
   }
   // 2. Newton steps, all lanes together, each lane stopping exactly where the scalar solve stops.
@@ -216,22 +188,12 @@ AUGER_BATCH_INLINE void jkr_mindlin_lanes(const BatchConstants& c, PairBatch& b,
     std::int64_t still = 0;
 #pragma omp simd reduction(| : still)
     for (std::size_t l = 0; l < count; ++l) {
-      const double x = b.sqrt_radius[l], inv_r = b.inverse_r_eff[l], x_turn = b.sqrt_turn[l];
-      const double x3 = x * x * x;
-      const double f = x3 * x * inv_r - jkr_c * x - b.overlap[l];
-      const double slope = 4.0 * x3 * inv_r - jkr_c;
-      const bool flat = !(slope > 0.0);  // at the turning point to round-off: x stays
-      const double inverse_slope = 1.0 / slope;
-      const double correction = f * inverse_slope;
-      const double step = x - correction;
-      const bool clamp = step < x_turn;
-      const double next = clamp ? x_turn : step;
-      const double curvature_over_slope = 6.0 * x * x * inv_r * inverse_slope;
-      const bool converged = !clamp && curvature_over_slope * correction * correction <= 1e-17 * x;
-      const bool settled = std::abs(x - next) <= 1e-15 * x;
+      const double x = b.sqrt_radius[l];
+      const contact::JkrNewtonStep step =
+          contact::jkr_newton_step(x, b.inverse_r_eff[l], jkr_c, b.overlap[l], b.sqrt_turn[l]);
       const bool active = b.solving[l] != 0;
-      b.sqrt_radius[l] = active && !flat ? next : x;
-      const bool go_on = active && !flat && !converged && !settled;
+      b.sqrt_radius[l] = active ? step.sqrt_radius : x;
+      const bool go_on = active && step.go_on;
       b.solving[l] = go_on ? 1 : 0;
       still |= go_on ? 1 : 0;
     }

@@ -17,6 +17,7 @@
 #include "auger/core/error.hpp"
 #include "auger/core/math.hpp"
 #include "auger/core/text.hpp"
+#include "auger/dem/contact/registry.hpp"
 #include "auger/io/atomic_file.hpp"
 #include "auger/io/chart.hpp"
 #include "auger/io/csv.hpp"
@@ -26,6 +27,12 @@ namespace auger::pipeline {
 
 namespace {
 constexpr double inf = std::numeric_limits<double>::infinity();
+
+/// The default law of a slot: the first row of its registry table.
+template <class Law>
+std::string law_default() {
+  return std::string(dem::contact::law_table<Law>().front().name);
+}
 
 io::TableSpec pair_spec(const std::string& name, const std::string& doc) {
   io::TableSpec t(name, doc);
@@ -96,13 +103,18 @@ io::TableSpec make_material_spec() {
   root.table(pair_spec("particle_particle", "coefficients of particle–particle contacts"));
   root.table(pair_spec("particle_wall", "coefficients of particle–wall contacts"));
   io::TableSpec m("model", "contact model slots");
-  m.string("normal", "hertz", {"hertz", "jkr"}, "normal law")
-      .string("tangential", "mindlin", {"none", "mindlin", "mindlin_deresiewicz"},
+  // The choices of each slot are the law registry's names (dem/contact/registry.hpp), the default its first row.
+  m.string("normal", law_default<dem::NormalLaw>(), dem::contact::law_names<dem::NormalLaw>(), "normal law")
+      .string("tangential", law_default<dem::TangentialLaw>(), dem::contact::law_names<dem::TangentialLaw>(),
               "tangential law: mindlin (no-slip 8G*a spring, Coulomb cap; the fast default) or mindlin_deresiewicz "
               "(partial slip with loading history, ~1.9x the step cost; docs/dem.md)")
-      .string("rolling", "none", {"none", "constant_torque", "epsd"}, "rolling resistance")
-      .string("damping", "restitution_elastic", {"none", "restitution_elastic", "restitution_overlap"}, "damping")
-      .string("friction_cap", "thornton_offset", {"thornton_offset", "repulsive_part"}, "cohesive friction cap");
+      .string("rolling", law_default<dem::RollingLaw>(), dem::contact::law_names<dem::RollingLaw>(),
+              "rolling resistance")
+      .string("damping", law_default<dem::DampingLaw>(), dem::contact::law_names<dem::DampingLaw>(), "damping")
+      .string("friction_cap", law_default<dem::FrictionCap>(), dem::contact::law_names<dem::FrictionCap>(),
+              "cohesive friction cap")
+      .string("break_off", law_default<dem::JkrBreakOff>(), dem::contact::law_names<dem::JkrBreakOff>(),
+              "JKR break-off rule");
   root.table(m);
   return root;
 }
@@ -439,21 +451,16 @@ DemCase load_dem_case(const std::filesystem::path& case_card, const CardOverride
   c.contacts.particle_particle = pair_from(m.table("particle_particle"));
   c.contacts.particle_wall = pair_from(m.table("particle_wall"));
   const auto& mo = m.table("model");
-  c.contacts.model.normal = mo.string("normal") == "jkr" ? dem::NormalLaw::jkr : dem::NormalLaw::hertz;
-  const std::string tangential = mo.string("tangential");
-  c.contacts.model.tangential = tangential == "none"                  ? dem::TangentialLaw::none
-                                : tangential == "mindlin_deresiewicz" ? dem::TangentialLaw::mindlin_deresiewicz
-                                                                      : dem::TangentialLaw::mindlin;
-  const std::string rolling = mo.string("rolling");
-  c.contacts.model.rolling = rolling == "epsd" ? dem::RollingLaw::epsd
-                             : rolling == "constant_torque" ? dem::RollingLaw::constant_torque
-                                                            : dem::RollingLaw::none;
-  const std::string damping = mo.string("damping");
-  c.contacts.model.damping = damping == "none" ? dem::DampingLaw::none
-                             : damping == "restitution_overlap" ? dem::DampingLaw::restitution_overlap
-                                                                : dem::DampingLaw::restitution_elastic;
-  c.contacts.model.friction_cap = mo.string("friction_cap") == "repulsive_part" ? dem::FrictionCap::repulsive_part
-                                                                                 : dem::FrictionCap::thornton_offset;
+  const std::string model_where = material_path.string() + ": model.";
+  c.contacts.model.normal = dem::contact::law_from_name<dem::NormalLaw>(mo.string("normal"), model_where + "normal");
+  c.contacts.model.tangential =
+      dem::contact::law_from_name<dem::TangentialLaw>(mo.string("tangential"), model_where + "tangential");
+  c.contacts.model.rolling = dem::contact::law_from_name<dem::RollingLaw>(mo.string("rolling"), model_where + "rolling");
+  c.contacts.model.damping = dem::contact::law_from_name<dem::DampingLaw>(mo.string("damping"), model_where + "damping");
+  c.contacts.model.friction_cap =
+      dem::contact::law_from_name<dem::FrictionCap>(mo.string("friction_cap"), model_where + "friction_cap");
+  c.contacts.model.break_off =
+      dem::contact::law_from_name<dem::JkrBreakOff>(mo.string("break_off"), model_where + "break_off");
   c.bulk_density_kg_m3 = m.real("bulk_density_kg_m3");
   out.target_bulk_density_kg_m3 = c.bulk_density_kg_m3;
   try {

@@ -195,6 +195,24 @@ TEST(DemCase, TangentialLawIsChosenInTheMaterialCard) {
   EXPECT_NE(e.find("mindlin_deresiewicz"), std::string::npos) << e;  // the allowed choices are listed
 }
 
+TEST(DemCase, EveryRegisteredLawIsSelectableFromTheMaterialCard) {
+  // The schema's choices are the law registry's rows: the break-off rules and own-spin rolling, which no card
+  // could select before, parse into the model; a misspelt law is refused with a did-you-mean.
+  const fs::path card = models / "cases" / "tiny_periodic.toml";
+  EXPECT_EQ(pipeline::load_dem_case(card).conveyor.contacts.model.break_off, dem::JkrBreakOff::displacement_controlled);
+  EXPECT_EQ(pipeline::load_dem_case(card, {{"model.break_off", "edem"}}).conveyor.contacts.model.break_off,
+            dem::JkrBreakOff::edem);
+  EXPECT_EQ(pipeline::load_dem_case(card, {{"model.break_off", "load_controlled"}}).conveyor.contacts.model.break_off,
+            dem::JkrBreakOff::load_controlled);
+  EXPECT_EQ(pipeline::load_dem_case(card, {{"model.rolling", "own_spin"},
+                                            {"particle_particle.rolling_friction", "0.05"},
+                                            {"particle_wall.rolling_friction", "0.05"}})
+                .conveyor.contacts.model.rolling,
+            dem::RollingLaw::own_spin);
+  const std::string e = input_error_of([&] { pipeline::load_dem_case(card, {{"model.break_off", "edemm"}}); });
+  EXPECT_NE(e.find("did you mean \"edem\""), std::string::npos) << e;
+}
+
 TEST(DemCase, BadOverridesAreRefusedWithTheKeyAndTheLimit) {
   const fs::path card = models / "cases" / "tiny_periodic.toml";
   auto load_with = [&](const std::string& key, const std::string& value) {

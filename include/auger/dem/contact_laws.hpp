@@ -8,6 +8,7 @@
 #include <limits>
 #include <numbers>
 
+#include "auger/dem/contact/kernels.hpp"
 #include "auger/dem/vec3.hpp"
 
 namespace auger::dem {
@@ -37,15 +38,15 @@ inline double effective_mass(double mass_i_kg, double mass_j_kg) {
 // ---------------------------------------------------------------------------------------------------------------
 // Hertz (Hertz 1882; Johnson 1985 eq. 4.22). δ = overlap [m] (> 0 in contact).
 
-/// F_n = (4/3) E* √R* δ^{3/2}  [N]; 0 for δ <= 0.
+/// F_n = (4/3) E* √R* δ^{3/2}  [N]; 0 for δ <= 0 (the force loop's kernel contact::hertz_normal).
 inline double hertz_force(double overlap_m, double r_eff_m, double e_eff_pa) {
   if (overlap_m <= 0.0) return 0.0;
-  return 4.0 / 3.0 * e_eff_pa * std::sqrt(r_eff_m) * overlap_m * std::sqrt(overlap_m);
+  return contact::hertz_normal(overlap_m, r_eff_m, 4.0 / 3.0 * e_eff_pa).elastic_n;
 }
-/// S_n = dF/dδ = 2 E* √(R* δ)  [N/m]; 0 for δ <= 0.
+/// S_n = dF/dδ = 2 E* √(R* δ) = 2E*a  [N/m]; 0 for δ <= 0.
 inline double hertz_stiffness(double overlap_m, double r_eff_m, double e_eff_pa) {
   if (overlap_m <= 0.0) return 0.0;
-  return 2.0 * e_eff_pa * std::sqrt(r_eff_m * overlap_m);
+  return 2.0 * e_eff_pa * contact::hertz_normal(overlap_m, r_eff_m, 0.0).contact_radius_m;
 }
 /// Hertz contact duration of a binary impact at relative speed v: t_c = 2.87 (m*²/(R* E*² v))^{1/5}  [s]
 /// (Johnson 1985 eq. 11.24 with the numerical factor 2.87 of the integral of the Hertz impact).
@@ -83,42 +84,16 @@ double jkr_contact_radius_nothrow(double overlap_m, double r_eff_m, double e_eff
 
 /// Newton core of the stable-branch JKR solve, without argument checks, for the force loop: returns x = √a
 /// for overlap δ >= δ_turn, with 1/R*, c = √(4πγ/E*) and x_turn = (cR*/4)^{1/3} precomputed by the caller and
-/// `guess_m` > 0 the previous contact radius (or 0). f(x) = x⁴/R* − c·x − δ is convex and increasing for
-/// x >= x_turn, so Newton from above the root decreases monotonically to it, and one step from below lands
-/// above it; the safeguard keeps the iterate on the stable branch.
+/// `guess_m` > 0 the previous contact radius (or 0): the steps of contact::jkr_newton_step from the last radius,
+/// or from contact::jkr_newton_start where that is no start (the batched kernel runs the same steps lane by lane).
 inline double jkr_sqrt_contact_radius(double overlap_m, double r_eff_m, double inverse_r_eff_per_m, double c,
                                       double x_turn, double guess_m) noexcept {
-  const double inv_r = inverse_r_eff_per_m;
-  double x = 0.0;
-  if (guess_m > 0.0) x = std::sqrt(guess_m);
-  if (!(x >= 1.001 * x_turn)) {
-    // A point above the root: x0⁴/R* >= 2|δ| and x0³ >= 2cR* give f(x0) >= 0.
-    x = std::max(std::cbrt(2.0 * c * r_eff_m), std::sqrt(std::sqrt(2.0 * r_eff_m * std::abs(overlap_m))));
-  }
+  double x = guess_m > 0.0 ? std::sqrt(guess_m) : 0.0;
+  if (contact::jkr_needs_fresh_start(x, x_turn)) x = contact::jkr_newton_start(overlap_m, r_eff_m, c);
   for (int iteration = 0; iteration < 100; ++iteration) {
-    const double x3 = x * x * x;
-    const double f = x3 * x * inv_r - c * x - overlap_m;
-    const double slope = 4.0 * x3 * inv_r - c;
-    if (!(slope > 0.0)) break;  // at the turning point to round-off
-    const double inverse_slope = 1.0 / slope;
-    const double correction = f * inverse_slope;
-    double next = x - correction;
-    if (next < x_turn) {  // safeguard: never leave the stable branch
-      next = x_turn;
-    } else {
-      // Newton's error after this step is e' = f''(x)/(2f'(x))·e² to leading order (e ≈ the correction):
-      // once that is below round-off the step is the last one, without a further step to confirm it.
-      const double curvature_over_slope = 6.0 * x * x * inv_r * inverse_slope;  // f''/(2f'), f'' = 12x²/R*
-      if (curvature_over_slope * correction * correction <= 1e-17 * x) {
-        x = next;
-        break;
-      }
-    }
-    if (std::abs(x - next) <= 1e-15 * x) {
-      x = next;
-      break;
-    }
-    x = next;
+    const contact::JkrNewtonStep step = contact::jkr_newton_step(x, inverse_r_eff_per_m, c, overlap_m, x_turn);
+    x = step.sqrt_radius;
+    if (!step.go_on) break;
   }
   return x;
 }
@@ -173,20 +148,9 @@ inline double restitution_damping_coefficient(double beta, double stiffness_n_m,
   return -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(stiffness_n_m * m_eff_kg);
 }
 
-/// Rotates a tangential history vector (spring displacement, load, rolling torque) into the tangent plane of
-/// the current unit normal n, keeping its length (projection and rescaling of the spring; Luding, Granular
-/// Matter 10 (2008) 235): the normal part p = n·v is removed and the rest scaled by √(|v|²/|v_t|²) =
-/// √(1 + ε), ε = p²/|v_t|². In one step the normal turns little, so ε is tiny; below 1e-8 the root is
-/// 1 + ε/2 to round-off (the next term, ε²/8, is below 1.3e-17), which saves the square root.
-inline void rotate_onto_tangent_plane(Vec3& v, const Vec3& n) noexcept {
-  const double out_of_plane = dot(n, v);
-  if (out_of_plane == 0.0) return;  // already in the plane, or zero (a fresh contact)
-  v -= n * out_of_plane;
-  const double in_plane2 = norm2(v);
-  if (!(in_plane2 > 0.0)) return;  // v was along n: nothing tangential is left
-  const double ratio = out_of_plane * out_of_plane / in_plane2;
-  v *= ratio < 1e-8 ? 1.0 + 0.5 * ratio : std::sqrt(1.0 + ratio);
-}
+/// Rotates a tangential history vector into the tangent plane of the unit normal n, keeping its length (in
+/// place; the kernel contact::rotated_onto_tangent_plane).
+inline void rotate_onto_tangent_plane(Vec3& v, const Vec3& n) noexcept { v = contact::rotated_onto_tangent_plane(v, n); }
 
 /// Normal elastic stiffness S_n = 2E*a (Hertz and JKR; Johnson 1985)  [N/m].
 inline double normal_stiffness_from_radius(double a_m, double e_eff_pa) { return 2.0 * e_eff_pa * a_m; }
@@ -281,12 +245,6 @@ inline double mindlin_deresiewicz_virgin_load(double displacement_m, double cont
                                               double g_eff_pa) {
   const double reach = 1.0 - 16.0 * g_eff_pa * contact_radius_m * displacement_m / (3.0 * sliding_limit_n);
   return reach <= 0.0 ? sliding_limit_n : sliding_limit_n * (1.0 - reach * std::sqrt(reach));
-}
-
-/// Rolling spring stiffness of the EPSD model, k_r = 2.25·S_n·μ_r²·R*² (Ai, Chen, Rotter & Ooi 2011, eq. 15)
-/// [N·m/rad].
-inline double rolling_stiffness(double normal_stiffness_n_m, double rolling_friction, double r_eff_m) {
-  return 2.25 * normal_stiffness_n_m * rolling_friction * rolling_friction * r_eff_m * r_eff_m;
 }
 
 /// Rayleigh time t_R = πR√(ρ/G)/(0.1631ν + 0.8766) of a sphere  [s] (G = E/(2(1+ν))).

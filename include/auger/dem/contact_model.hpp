@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "auger/dem/contact/kernels.hpp"
 #include "auger/dem/contact_laws.hpp"
 #include "auger/dem/vec3.hpp"
 
@@ -99,6 +100,9 @@ struct PairModel {
   double jkr_adhesion_coefficient = 0.0;  ///< 4√(πγE*): adhesive force = coefficient·a^{3/2}  [N/m^{3/2}]
   double break_off_coefficient = 0.0;    ///< δ_break = coefficient·R*^{1/3} (<= 0)  [m^{2/3}]
   double cap_offset_per_radius = 0.0;    ///< 2F_c/R* = 6πγ for the Thornton friction cap  [N/m]
+  double four_thirds_e_eff_pa = 0.0;     ///< (4/3)·E*: Hertz (4/3)E*·a·δ, JKR repulsive part (4/3)E*·a³/R*
+  double two_e_eff_pa = 0.0;             ///< 2E*, the normal stiffness 2E*a
+  double eight_g_eff_pa = 0.0;           ///< 8G*, the tangential stiffness 8G*a
 
   bool cohesive() const noexcept { return choice.normal == NormalLaw::jkr && gamma_j_m2 > 0.0; }
   /// Overlap at which the contact breaks (<= 0) for effective radius R*  [m].
@@ -189,78 +193,63 @@ struct ContactForce {
 #endif
 /// (Always inlined: in the force loops the compiler then keeps the kinematics in registers and drops the
 /// branches on slots the model does not use.)
-AUGER_DEM_ALWAYS_INLINE inline bool evaluate_contact(const PairModel& model, const ContactKinematics& k, double dt_s, ContactHistory& history,
-                             ContactForce& out) {
+AUGER_DEM_ALWAYS_INLINE inline bool evaluate_contact(const PairModel& model, const ContactKinematics& k, double dt_s,
+                                                     ContactHistory& history, ContactForce& out) {
+  // The composition of the slot kernels (contact/kernels.hpp); the batched pair kernels (pair_batch.cpp) compose
+  // the same kernels for the slots they cover.
   const bool jkr = model.cohesive();
   const double previous_contact_radius = history.contact_radius_m;
-  double a = 0.0, repulsive = 0.0, elastic = 0.0;
+  contact::NormalForce normal{};
   if (jkr) {
-    if (history.touching == 0 && k.overlap_m < 0.0) return false;  // not yet touched
     const double cbrt_r = k.cbrt_r_eff > 0.0 ? k.cbrt_r_eff : std::cbrt(k.r_eff_m);
-    if (k.overlap_m < model.break_off_coefficient * cbrt_r) {      // separated beyond break-off
-      history = ContactHistory{};
+    const contact::ContactState state =
+        contact::jkr_state(history.touching != 0, k.overlap_m, model.break_off_coefficient * cbrt_r);
+    if (state != contact::state_contact) {
+      if (state == contact::state_separated) history = ContactHistory{};
       return false;
     }
     history.touching = 1;
-    // x = √a on the stable branch, warm-started from the last step's radius (jkr_contact_radius_nothrow
-    // without its argument checks: the model was validated when it was built).
+    // x = √a on the stable branch, warm-started from the last step's radius (the model was validated when it
+    // was built: no argument checks).
     const double inverse_r = k.inverse_r_eff_per_m > 0.0 ? k.inverse_r_eff_per_m : 1.0 / k.r_eff_m;
     const double x = jkr_sqrt_contact_radius(k.overlap_m, k.r_eff_m, inverse_r, model.jkr_c,
                                              model.jkr_turn_coefficient * cbrt_r, history.contact_radius_m);
-    a = x * x;
-    history.contact_radius_m = a;
-    repulsive = jkr_repulsive_force_from_radius(a, inverse_r, model.e_eff_pa);  // 4E*a³/(3R*)
-    elastic = repulsive - model.jkr_adhesion_coefficient * a * x;  // JKR: 4E*a³/(3R*) − 4√(πγE*)a^{3/2}
+    normal = contact::jkr_normal(x, inverse_r, model.four_thirds_e_eff_pa, model.jkr_adhesion_coefficient);
+    history.contact_radius_m = normal.contact_radius_m;
   } else {
-    if (k.overlap_m <= 0.0) {
+    if (contact::hertz_state(k.overlap_m) != contact::state_contact) {
       history = ContactHistory{};
       return false;
     }
-    a = std::sqrt(k.r_eff_m * k.overlap_m);
-    // Hertz: 4E*a³/(3R*) with a² = R*δ, i.e. (4/3)E*·a·δ = (4/3)E*√R*δ^{3/2}.
-    repulsive = 4.0 / 3.0 * model.e_eff_pa * a * k.overlap_m;
-    elastic = repulsive;
+    normal = contact::hertz_normal(k.overlap_m, k.r_eff_m, model.four_thirds_e_eff_pa);
   }
+  const double a = normal.contact_radius_m;
   const Vec3& n = k.normal;
   const double v_n = dot(k.velocity_m_s, n);
   // Restitution damping on the elastic stiffness S_n = 2E*a; the tangential coefficient on S_t = 8G*a is the
   // normal one times √(S_t/S_n).
-  const double eta_n = model.damping_prefactor * std::sqrt(normal_stiffness_from_radius(a, model.e_eff_pa) * k.m_eff_kg);
-  const double f_n = elastic - eta_n * v_n;
-  // Normal force that caps friction and rolling resistance (>= 0).
-  double cap_normal = elastic;
-  if (jkr) {
-    cap_normal = model.choice.friction_cap == FrictionCap::thornton_offset
-                     ? elastic + model.cap_offset_per_radius * k.r_eff_m
-                     : repulsive;
-  }
-  if (cap_normal < 0.0) cap_normal = 0.0;
+  const double eta_n = contact::normal_damping_coefficient(model.damping_prefactor, model.two_e_eff_pa, a, k.m_eff_kg);
+  const double f_n = normal.elastic_n - eta_n * v_n;
+  const double cap_normal =
+      contact::friction_cap_normal(normal, jkr, model.choice.friction_cap == FrictionCap::thornton_offset,
+                                   model.cap_offset_per_radius, k.r_eff_m);
 
   Vec3 f_t{};
   if (model.choice.tangential == TangentialLaw::mindlin) {
-    // Rotate the stored spring into the current tangent plane, keeping its length (frame-indifferent update).
+    // The stored spring rotated into the current tangent plane, keeping its length (frame-indifferent update).
     Vec3& xi = history.tangential_spring_m;
-    rotate_onto_tangent_plane(xi, n);
+    xi = contact::rotated_onto_tangent_plane(xi, n);
     const Vec3 v_t = k.velocity_m_s - n * v_n;
-    xi += v_t * dt_s;
-    const double s_t = tangential_stiffness_from_radius(a, model.g_eff_pa);
-    const double eta_t = eta_n * model.tangential_damping_factor;
-    f_t = -s_t * xi - eta_t * v_t;
-    const double limit = model.friction * cap_normal;
-    const double f_t_length2 = norm2(f_t);
-    if (f_t_length2 > limit * limit) {
-      // Coulomb sliding: cap the force, keep only the spring that carries it (damping dropped while sliding).
-      f_t *= limit / std::sqrt(f_t_length2);
-      xi = s_t > 0.0 ? f_t * (-1.0 / s_t) : Vec3{};
-    }
+    f_t = contact::mindlin_spring_force(xi, v_t, dt_s, model.eight_g_eff_pa * a, eta_n * model.tangential_damping_factor,
+                                        model.friction * cap_normal);
   } else if (model.choice.tangential == TangentialLaw::mindlin_deresiewicz) {
     // Rotate the stored loads into the current tangent plane (lengths kept), then one Mindlin–Deresiewicz
     // increment with the friction-capping normal force as N (contact_laws.hpp).
     Vec3& load = history.tangential_spring_m;
-    rotate_onto_tangent_plane(load, n);
+    load = contact::rotated_onto_tangent_plane(load, n);
     if (history.tangential_stage != 0) {
-      rotate_onto_tangent_plane(history.turning_load_n, n);
-      rotate_onto_tangent_plane(history.second_turning_load_n, n);
+      history.turning_load_n = contact::rotated_onto_tangent_plane(history.turning_load_n, n);
+      history.second_turning_load_n = contact::rotated_onto_tangent_plane(history.second_turning_load_n, n);
     }
     const Vec3 v_t = k.velocity_m_s - n * v_n;
     const double limit = model.friction * cap_normal;
@@ -279,29 +268,18 @@ AUGER_DEM_ALWAYS_INLINE inline bool evaluate_contact(const PairModel& model, con
   Vec3 rolling{};
   out.rolling_force_n = 0.0;
   if (model.choice.rolling != RollingLaw::none && model.rolling_friction > 0.0) {
-    const Vec3 omega_roll = k.angular_velocity_rad_s - n * dot(n, k.angular_velocity_rad_s);  // twist excluded
+    const Vec3 omega_roll = contact::rolling_velocity(k.angular_velocity_rad_s, n);
     const double torque_limit = model.rolling_friction * k.r_eff_m * cap_normal;
     if (model.choice.rolling == RollingLaw::own_spin) {
       out.rolling_force_n = model.rolling_friction * cap_normal;  // the engine applies −F·R_k·ω̂_k per particle
     } else if (model.choice.rolling == RollingLaw::constant_torque) {
-      // Model A (Ai et al. 2011 eq. 8): τ = −μ_r R* |F_n| ω̂_rel.
-      const double w = norm(omega_roll);
-      if (w > 0.0) rolling = omega_roll * (-torque_limit / w);
+      rolling = contact::constant_rolling_torque(omega_roll, torque_limit);
     } else {
-      // Model C / EPSD (Ai et al. 2011 eqs. 13–19): spring k_r = 2.25 S_n μ_r² R*², capped at μ_r R*|F_n|,
-      // viscous part η_r·2√(I_r k_r) while the spring is below the cap.
       Vec3& m_k = history.rolling_spring_torque_nm;
-      rotate_onto_tangent_plane(m_k, n);
-      const double k_r = rolling_stiffness(normal_stiffness_from_radius(a, model.e_eff_pa), model.rolling_friction, k.r_eff_m);
-      m_k -= omega_roll * (k_r * dt_s);
-      const double m_length2 = norm2(m_k);
-      if (m_length2 > torque_limit * torque_limit) {
-        m_k *= torque_limit / std::sqrt(m_length2);
-        rolling = m_k;
-      } else {
-        const double c_r = model.rolling_damping_ratio * 2.0 * std::sqrt(k.rolling_inertia_kg_m2 * k_r);
-        rolling = m_k - omega_roll * c_r;
-      }
+      m_k = contact::rotated_onto_tangent_plane(m_k, n);
+      rolling = contact::epsd_rolling_torque(m_k, omega_roll, model.two_e_eff_pa * a, model.rolling_friction,
+                                             k.r_eff_m, dt_s, torque_limit, model.rolling_damping_ratio,
+                                             k.rolling_inertia_kg_m2);
     }
   }
   out.normal_force_n = f_n;

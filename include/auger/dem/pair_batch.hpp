@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "auger/dem/contact/kernels.hpp"
 #include "auger/dem/contact_model.hpp"
 #include "auger/dem/vec3.hpp"
 
@@ -34,12 +35,11 @@ enum class BatchLaw { none, hertz_mindlin, jkr_mindlin };
 BatchLaw batch_law(const PairModel& model) noexcept;
 BatchConstants batch_constants(const PairModel& model, double dt_s) noexcept;
 
-/// What a lane's pair does after the evaluation.
-enum LaneState : std::int64_t {
-  lane_untouched = 0,  ///< no force, history as it was (JKR: within reach but not yet touched)
-  lane_separated = 1,  ///< no force, history reset (Hertz: δ <= 0; JKR: beyond break-off)
-  lane_contact = 2,    ///< force; the history gets the new spring (JKR: touching = 1 and the contact radius)
-};
+/// What a lane's pair does after the evaluation (the contact kernels' states).
+using LaneState = contact::ContactState;
+inline constexpr LaneState lane_untouched = contact::state_untouched;  ///< no force, history as it was
+inline constexpr LaneState lane_separated = contact::state_separated;  ///< no force, history reset
+inline constexpr LaneState lane_contact = contact::state_contact;      ///< force; the history gets the new state
 
 /// Structure-of-arrays input and output of up to kLanes pairs. The caller fills the inputs of lanes [0, count):
 /// separation d = x_i − x_j (minimum image) and its square, radii, masses, v_i − v_j, ω_i, ω_j and the stored
