@@ -1,11 +1,13 @@
-// Hertz–Mindlin and JKR–Mindlin contacts several pairs at once: the lane loops below are evaluate_contact
-// (contact_model.hpp) for a Hertz normal law (Hertz 1882; Johnson, Contact Mechanics 1985, §4.2) or JKR (Johnson,
-// Kendall & Roberts 1971, the contact radius from the overlap by the same safeguarded Newton solve), restitution
-// damping on the elastic stiffness and the `mindlin` spring (Mindlin 1949) with the Coulomb cap, written
-// branch-free so that the compiler vectorises them. Built with -fno-math-errno -fno-trapping-math
-// (src/dem/CMakeLists.txt): sqrt stays IEEE-exact, only errno and the ban on speculating an operation go, which
-// is what lets the loops vectorise. No fused multiply–add is enabled in any variant, so every lane rounds as the
-// scalar code does.
+// Hertz– and JKR–Mindlin contacts with rolling resistance several pairs at once: the lane loops below compose the
+// contact kernels (contact/kernels.hpp) as evaluate_contact (contact_model.hpp) does, for a Hertz normal law or
+// JKR (the contact radius from the overlap by the same safeguarded Newton steps), restitution damping on the
+// elastic stiffness, the `mindlin` spring with the Coulomb cap and rolling resistance none, constant torque or
+// EPSD; the kernels are branch-free, so the compiler vectorises the loops (AUGER_INDEPENDENT_LANES, i.e. `GCC
+// ivdep`, on the force loops: with `omp simd` there GCC 12 privatises the kernels' Vec3 locals into per-lane
+// arrays and gives up, "no vectype"; the state and Newton loops keep `omp simd` for their reductions). Built with
+// -fno-math-errno -fno-trapping-math (src/dem/CMakeLists.txt): sqrt stays IEEE-exact, only errno and the ban on
+// speculating an operation go, which is what lets the loops vectorise. No fused multiply–add is enabled in any
+// variant, so every lane rounds as the scalar code does.
 #include "auger/dem/pair_batch.hpp"
 
 #include <algorithm>
@@ -16,13 +18,19 @@ namespace auger::dem::detail {
 
 BatchLaw batch_law(const PairModel& model) noexcept {
   if (model.choice.tangential != TangentialLaw::mindlin) return BatchLaw::none;
-  if (model.choice.rolling != RollingLaw::none && model.rolling_friction > 0.0) return BatchLaw::none;
+  if (model.choice.rolling == RollingLaw::own_spin && model.rolling_friction > 0.0) return BatchLaw::none;
   // evaluate_contact takes the cohesive branch exactly when model.cohesive() (JKR with γ > 0).
   return model.cohesive() ? BatchLaw::jkr_mindlin : BatchLaw::hertz_mindlin;
 }
 
 BatchConstants batch_constants(const PairModel& model, double dt_s) noexcept {
   BatchConstants c;
+  c.law = batch_law(model);
+  // evaluate_contact applies rolling resistance only with μ_r > 0.
+  const bool rolling = model.choice.rolling != RollingLaw::none && model.rolling_friction > 0.0;
+  c.rolling = !rolling
+                  ? BatchRolling::none
+                  : (model.choice.rolling == RollingLaw::epsd ? BatchRolling::epsd : BatchRolling::constant_torque);
   c.four_thirds_e_eff_pa = model.four_thirds_e_eff_pa;
   c.two_e_eff_pa = model.two_e_eff_pa;
   c.eight_g_eff_pa = model.eight_g_eff_pa;
@@ -36,6 +44,8 @@ BatchConstants batch_constants(const PairModel& model, double dt_s) noexcept {
   c.break_off_coefficient = model.break_off_coefficient;
   c.cap_offset_per_radius = model.cap_offset_per_radius;
   c.thornton_cap = model.choice.friction_cap == FrictionCap::thornton_offset;
+  c.rolling_friction = model.rolling_friction;
+  c.rolling_damping_ratio = model.rolling_damping_ratio;
   return c;
 }
 
@@ -46,67 +56,90 @@ namespace {
 #else
 #define AUGER_BATCH_INLINE inline
 #endif
+// The lanes are independent: no loop-carried dependence for the vectoriser to fear.
+#if defined(__clang__)
+#define AUGER_INDEPENDENT_LANES _Pragma("clang loop vectorize(enable)")
+#elif defined(__GNUC__)
+#define AUGER_INDEPENDENT_LANES _Pragma("GCC ivdep")
+#else
+#define AUGER_INDEPENDENT_LANES
+#endif
 
 // Unit normal, relative contact-point velocity and levers of lane l (force_pass's evaluate_pair).
 struct LaneKinematics {
-  double nx, ny, nz, ux, uy, uz, overlap, lever_i, lever_j;
+  Vec3 n, u;
+  double overlap, lever_i, lever_j;
 };
 AUGER_BATCH_INLINE LaneKinematics lane_normal_and_velocity(const PairBatch& b, std::size_t l, double dist,
                                                            double contact_distance) noexcept {
   LaneKinematics k;
   const double inverse_dist = 1.0 / dist;
-  k.nx = b.dx[l] * inverse_dist;
-  k.ny = b.dy[l] * inverse_dist;
-  k.nz = b.dz[l] * inverse_dist;
+  k.n = Vec3{b.dx[l], b.dy[l], b.dz[l]} * inverse_dist;
   k.overlap = contact_distance - dist;
   k.lever_i = b.radius_i[l] - 0.5 * k.overlap;
   k.lever_j = b.radius_j[l] - 0.5 * k.overlap;
-  const double sx = b.wix[l] * k.lever_i + b.wjx[l] * k.lever_j;
-  const double sy = b.wiy[l] * k.lever_i + b.wjy[l] * k.lever_j;
-  const double sz = b.wiz[l] * k.lever_i + b.wjz[l] * k.lever_j;
-  k.ux = b.dvx[l] - (sy * k.nz - sz * k.ny);
-  k.uy = b.dvy[l] - (sz * k.nx - sx * k.nz);
-  k.uz = b.dvz[l] - (sx * k.ny - sy * k.nx);
+  // (v_i − v_j) − (l_i ω_i + l_j ω_j) × n: one cross product.
+  const Vec3 s = Vec3{b.wix[l], b.wiy[l], b.wiz[l]} * k.lever_i + Vec3{b.wjx[l], b.wjy[l], b.wjz[l]} * k.lever_j;
+  k.u = Vec3{b.dvx[l], b.dvy[l], b.dvz[l]} - cross(s, k.n);
   return k;
 }
 
-// Damping, the Mindlin spring with its Coulomb cap, the force on i and the lever torques, from the normal law's
-// result (evaluate_contact after the normal law, through the same kernels).
-template <bool Cohesive, bool ThorntonCap>
-AUGER_BATCH_INLINE void lane_damping_tangential_and_output(const BatchConstants& c, PairBatch& b, std::size_t l,
-                                                           const LaneKinematics& k, double m_eff, double r_eff,
-                                                           const contact::NormalForce& normal) noexcept {
-  const Vec3 n{k.nx, k.ny, k.nz}, u{k.ux, k.uy, k.uz};
+// Damping, the Mindlin spring with its Coulomb cap, rolling resistance, the force on i and the torques, from the
+// normal law's result (evaluate_contact after the normal law, through the same kernels).
+template <BatchRolling Rolling, bool Cohesive, bool ThorntonCap>
+AUGER_BATCH_INLINE void lane_output(const BatchConstants& c, PairBatch& b, std::size_t l, const LaneKinematics& k,
+                                    double m_eff, double r_eff, const contact::NormalForce& normal) noexcept {
+  const Vec3& n = k.n;
   const double a = normal.contact_radius_m;
-  const double v_n = dot(u, n);
+  const double v_n = dot(k.u, n);
   const double eta_n = contact::normal_damping_coefficient(c.damping_prefactor, c.two_e_eff_pa, a, m_eff);
   const double f_n = normal.elastic_n - eta_n * v_n;
-  const double cap_normal =
-      contact::friction_cap_normal(normal, Cohesive, ThorntonCap, c.cap_offset_per_radius, r_eff);
+  const double cap_normal = contact::friction_cap_normal(normal, Cohesive, ThorntonCap, c.cap_offset_per_radius, r_eff);
   Vec3 spring = contact::rotated_onto_tangent_plane(Vec3{b.spring_x[l], b.spring_y[l], b.spring_z[l]}, n);
-  const Vec3 v_t = u - n * v_n;
+  const Vec3 v_t = k.u - n * v_n;
   const Vec3 f_t = contact::mindlin_spring_force(spring, v_t, c.dt_s, c.eight_g_eff_pa * a,
                                                  eta_n * c.tangential_damping_factor, c.friction * cap_normal);
   b.spring_x[l] = spring.x;
   b.spring_y[l] = spring.y;
   b.spring_z[l] = spring.z;
-  // Force on i, and the torques −l_i n × F_t and −l_j n × F_t.
+  // Force on i, and the torques −l_i n × F_t + τ_roll on i and −l_j n × F_t − τ_roll on j.
   const Vec3 f = n * f_n + f_t;
   b.fx[l] = f.x;
   b.fy[l] = f.y;
   b.fz[l] = f.z;
   const Vec3 q = cross(n, f_t);
-  b.tix[l] = q.x * -k.lever_i;
-  b.tiy[l] = q.y * -k.lever_i;
-  b.tiz[l] = q.z * -k.lever_i;
-  b.tjx[l] = q.x * -k.lever_j;
-  b.tjy[l] = q.y * -k.lever_j;
-  b.tjz[l] = q.z * -k.lever_j;
+  Vec3 torque_i = q * -k.lever_i, torque_j = q * -k.lever_j;
+  if constexpr (Rolling != BatchRolling::none) {
+    const Vec3 relative_spin{b.wix[l] - b.wjx[l], b.wiy[l] - b.wjy[l], b.wiz[l] - b.wjz[l]};
+    const Vec3 omega_roll = contact::rolling_velocity(relative_spin, n);
+    const double torque_limit = c.rolling_friction * r_eff * cap_normal;
+    Vec3 rolling;
+    if constexpr (Rolling == BatchRolling::constant_torque) {
+      rolling = contact::constant_rolling_torque(omega_roll, torque_limit);
+    } else {
+      Vec3 m_k = contact::rotated_onto_tangent_plane(Vec3{b.rolling_x[l], b.rolling_y[l], b.rolling_z[l]}, n);
+      rolling = contact::epsd_rolling_torque(m_k, omega_roll, c.two_e_eff_pa * a, c.rolling_friction, r_eff, c.dt_s,
+                                             torque_limit, c.rolling_damping_ratio, b.rolling_inertia[l]);
+      b.rolling_x[l] = m_k.x;
+      b.rolling_y[l] = m_k.y;
+      b.rolling_z[l] = m_k.z;
+    }
+    torque_i += rolling;
+    torque_j -= rolling;
+  }
+  b.tix[l] = torque_i.x;
+  b.tiy[l] = torque_i.y;
+  b.tiz[l] = torque_i.z;
+  b.tjx[l] = torque_j.x;
+  b.tjy[l] = torque_j.y;
+  b.tjz[l] = torque_j.z;
 }
 
-AUGER_BATCH_INLINE void hertz_mindlin_lanes(const BatchConstants& c, PairBatch& b, std::size_t count) noexcept {
-#pragma omp simd
-  for (std::size_t l = 0; l < count; ++l) {
+template <BatchRolling Rolling, bool CohesiveKinematics>
+AUGER_BATCH_INLINE void hertz_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin,
+                                    std::size_t end) noexcept {
+  AUGER_INDEPENDENT_LANES
+  for (std::size_t l = begin; l < end; ++l) {
     // R* = r_i r_j/(r_i + r_j), m* = m_i m_j/(m_i + m_j) from one shared division, as evaluate_pair.
     const double dist = std::sqrt(b.dist2[l]);
     const double ri = b.radius_i[l], rj = b.radius_j[l], mi = b.mass_i[l], mj = b.mass_j[l];
@@ -114,22 +147,30 @@ AUGER_BATCH_INLINE void hertz_mindlin_lanes(const BatchConstants& c, PairBatch& 
     const LaneKinematics k = lane_normal_and_velocity(b, l, dist, contact_distance);
     const double mass_sum = mi + mj;
     const double radius_product = ri * rj;
-    const double inverse_sums = 1.0 / (contact_distance * mass_sum);
-    const double r_eff = radius_product * mass_sum * inverse_sums;
-    const double m_eff = mi * mj * contact_distance * inverse_sums;
+    double r_eff = 0.0, m_eff = 0.0;
+    if constexpr (CohesiveKinematics) {
+      const double inverse_all = 1.0 / (radius_product * contact_distance * mass_sum);
+      r_eff = radius_product * radius_product * mass_sum * inverse_all;
+      m_eff = mi * mj * radius_product * contact_distance * inverse_all;
+    } else {
+      const double inverse_sums = 1.0 / (contact_distance * mass_sum);
+      r_eff = radius_product * mass_sum * inverse_sums;
+      m_eff = mi * mj * contact_distance * inverse_sums;
+    }
     // Hertz; no contact (history reset) at δ <= 0.
     b.state[l] = contact::hertz_state(k.overlap);
     const contact::NormalForce normal = contact::hertz_normal(k.overlap, r_eff, c.four_thirds_e_eff_pa);
-    lane_damping_tangential_and_output<false, true>(c, b, l, k, m_eff, r_eff, normal);
+    lane_output<Rolling, false, true>(c, b, l, k, m_eff, r_eff, normal);
   }
 }
 
-// JKR force 4E*a³/(3R*) − 4√(πγE*)a^{3/2} from the solved √a, the friction cap (Thornton's offset or the
-// repulsive part), damping and the tangential spring.
-template <bool ThorntonCap>
-AUGER_BATCH_INLINE void jkr_force_lanes(const BatchConstants& c, PairBatch& b, std::size_t count) noexcept {
-#pragma omp simd
-  for (std::size_t l = 0; l < count; ++l) {
+// JKR force from the solved √a, the friction cap (Thornton's offset or the repulsive part), damping, the
+// tangential spring and rolling resistance.
+template <BatchRolling Rolling, bool ThorntonCap>
+AUGER_BATCH_INLINE void jkr_force_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin,
+                                        std::size_t end) noexcept {
+  AUGER_INDEPENDENT_LANES
+  for (std::size_t l = begin; l < end; ++l) {
     const double dist = std::sqrt(b.dist2[l]);
     const double contact_distance = b.radius_i[l] + b.radius_j[l];
     const LaneKinematics k = lane_normal_and_velocity(b, l, dist, contact_distance);
@@ -140,15 +181,16 @@ AUGER_BATCH_INLINE void jkr_force_lanes(const BatchConstants& c, PairBatch& b, s
     const contact::NormalForce normal =
         contact::jkr_normal(b.sqrt_radius[l], b.inverse_r_eff[l], c.four_thirds_e_eff_pa, c.jkr_adhesion_coefficient);
     b.contact_radius[l] = normal.contact_radius_m;
-    lane_damping_tangential_and_output<true, ThorntonCap>(c, b, l, k, m_eff, b.r_eff[l], normal);
+    lane_output<Rolling, true, ThorntonCap>(c, b, l, k, m_eff, b.r_eff[l], normal);
   }
 }
 
-AUGER_BATCH_INLINE void jkr_mindlin_lanes(const BatchConstants& c, PairBatch& b, std::size_t count) noexcept {
-  // 1. The state of each lane and the start of the Newton solve on x = √a (jkr_sqrt_contact_radius).
+template <BatchRolling Rolling>
+AUGER_BATCH_INLINE void jkr_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin, std::size_t end) noexcept {
+  // 1. The state of each lane (break-off included) and the start of the Newton solve on x = √a.
   std::int64_t any_fallback = 0;
 #pragma omp simd reduction(| : any_fallback)
-  for (std::size_t l = 0; l < count; ++l) {
+  for (std::size_t l = begin; l < end; ++l) {
     const double dist = std::sqrt(b.dist2[l]);
     const double ri = b.radius_i[l], rj = b.radius_j[l], mi = b.mass_i[l], mj = b.mass_j[l];
     const double contact_distance = ri + rj;
@@ -176,7 +218,7 @@ AUGER_BATCH_INLINE void jkr_mindlin_lanes(const BatchConstants& c, PairBatch& b,
   }
   // A start above the root where the last radius is no good (fresh contacts): one cube root each.
   if (any_fallback != 0) {
-    for (std::size_t l = 0; l < count; ++l) {
+    for (std::size_t l = begin; l < end; ++l) {
       if (b.solving[l] != 2) continue;
       b.solving[l] = 1;
       b.sqrt_radius[l] = contact::jkr_newton_start(b.overlap[l], b.r_eff[l], c.jkr_c);
@@ -187,7 +229,7 @@ AUGER_BATCH_INLINE void jkr_mindlin_lanes(const BatchConstants& c, PairBatch& b,
   for (int iteration = 0; iteration < 100; ++iteration) {
     std::int64_t still = 0;
 #pragma omp simd reduction(| : still)
-    for (std::size_t l = 0; l < count; ++l) {
+    for (std::size_t l = begin; l < end; ++l) {
       const double x = b.sqrt_radius[l];
       const contact::JkrNewtonStep step =
           contact::jkr_newton_step(x, b.inverse_r_eff[l], jkr_c, b.overlap[l], b.sqrt_turn[l]);
@@ -199,22 +241,54 @@ AUGER_BATCH_INLINE void jkr_mindlin_lanes(const BatchConstants& c, PairBatch& b,
     }
     if (still == 0) break;
   }
-  // 3. JKR force, friction cap, damping and the tangential spring (one loop per cap: no branch inside).
+  // 3. JKR force, friction cap, damping, the tangential spring, rolling (one loop per cap: no branch inside).
   if (c.thornton_cap) {
-    jkr_force_lanes<true>(c, b, count);
+    jkr_force_lanes<Rolling, true>(c, b, begin, end);
   } else {
-    jkr_force_lanes<false>(c, b, count);
+    jkr_force_lanes<Rolling, false>(c, b, begin, end);
+  }
+}
+
+template <BatchRolling Rolling>
+AUGER_BATCH_INLINE void law_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin, std::size_t end) noexcept {
+  if (c.law == BatchLaw::jkr_mindlin) {
+    jkr_lanes<Rolling>(c, b, begin, end);
+  } else if (c.cohesive_kinematics) {
+    hertz_lanes<Rolling, true>(c, b, begin, end);
+  } else {
+    hertz_lanes<Rolling, false>(c, b, begin, end);
+  }
+}
+
+AUGER_BATCH_INLINE void rolling_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin,
+                                      std::size_t end) noexcept {
+  switch (c.rolling) {
+    case BatchRolling::none:
+      law_lanes<BatchRolling::none>(c, b, begin, end);
+      break;
+    case BatchRolling::constant_torque:
+      law_lanes<BatchRolling::constant_torque>(c, b, begin, end);
+      break;
+    case BatchRolling::epsd:
+      law_lanes<BatchRolling::epsd>(c, b, begin, end);
+      break;
+  }
+}
+
+// From lane 0 (a run with one pair model, the usual case) the loops start on the arrays' alignment: a copy with
+// begin = 0 known saves the vectoriser's peeling for alignment (callgrind, 20k Hertz bed: 14 % of the kernel).
+AUGER_BATCH_INLINE void all_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin, std::size_t end) noexcept {
+  if (begin == 0) {
+    rolling_lanes(c, b, 0, end);
+  } else {
+    rolling_lanes(c, b, begin, end);
   }
 }
 
 #if defined(__GNUC__) && defined(__x86_64__)
-__attribute__((target("avx2"))) void hertz_mindlin_lanes_avx2(const BatchConstants& c, PairBatch& b,
-                                                              std::size_t count) noexcept {
-  hertz_mindlin_lanes(c, b, count);
-}
-__attribute__((target("avx2"))) void jkr_mindlin_lanes_avx2(const BatchConstants& c, PairBatch& b,
-                                                            std::size_t count) noexcept {
-  jkr_mindlin_lanes(c, b, count);
+__attribute__((target("avx2"))) void all_lanes_avx2(const BatchConstants& c, PairBatch& b, std::size_t begin,
+                                                    std::size_t end) noexcept {
+  all_lanes(c, b, begin, end);
 }
 std::atomic<bool> baseline_only{false};  // tests: run the baseline variant on an AVX2 processor too
 bool processor_has_avx2() noexcept {
@@ -235,24 +309,15 @@ bool use_baseline_batch_kernels(bool baseline) noexcept {
 #endif
 }
 
-void evaluate_hertz_mindlin_batch(const BatchConstants& constants, PairBatch& batch, std::size_t count) noexcept {
+void evaluate_pair_batch(const BatchConstants& constants, PairBatch& batch, std::size_t begin,
+                         std::size_t end) noexcept {
 #if defined(__GNUC__) && defined(__x86_64__)
   if (processor_has_avx2()) {
-    hertz_mindlin_lanes_avx2(constants, batch, count);
+    all_lanes_avx2(constants, batch, begin, end);
     return;
   }
 #endif
-  hertz_mindlin_lanes(constants, batch, count);
-}
-
-void evaluate_jkr_mindlin_batch(const BatchConstants& constants, PairBatch& batch, std::size_t count) noexcept {
-#if defined(__GNUC__) && defined(__x86_64__)
-  if (processor_has_avx2()) {
-    jkr_mindlin_lanes_avx2(constants, batch, count);
-    return;
-  }
-#endif
-  jkr_mindlin_lanes(constants, batch, count);
+  all_lanes(constants, batch, begin, end);
 }
 
 }  // namespace auger::dem::detail

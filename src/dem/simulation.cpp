@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <exception>
 #include <string>
 #include <type_traits>
@@ -654,26 +655,33 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     PairHistories* histories;
     Vec3* springs;
     PairContactState* states;
+    PairHistoryCold* colds;  // null without the cold part
     unsigned char* active;
   };
-  const HistoryStore own_store{histories, histories->springs(), histories->states(), active_of};
+  const HistoryStore own_store{histories, histories->springs(), histories->states(), histories->colds(), active_of};
   const HistoryStore incoming_store{incoming_histories, incoming_histories->springs(), incoming_histories->states(),
-                                    incoming_active};
+                                    incoming_histories->colds(), incoming_active};
   const PairModel* models = pair_models_.data();
   const std::size_t material_count = materials_.size();
   const bool single_model = material_count == 1;
   const bool need_rolling_inertia = Rolling && settings_.model.rolling == RollingLaw::epsd;
   // Pairs' results are stored only for remove_particles.
   const bool keep_outputs = settings_.keep_pair_forces;
-  // One Hertz– or JKR–Mindlin model for all pairs, no rolling: the own pairs of a block go through the batch
-  // kernels (pair_batch.hpp).
-  const detail::BatchLaw batch_law = !Rolling && single_model ? detail::batch_law(models[0]) : detail::BatchLaw::none;
-  const bool batched = batch_law == (Cohesive ? detail::BatchLaw::jkr_mindlin : detail::BatchLaw::hertz_mindlin);
+  // Every pair model covered by the batch kernels (pair_batch.hpp: Hertz– or JKR–Mindlin, rolling none,
+  // constant torque or EPSD): a block's pairs go through them, each lane with its pair's model.
+  const std::size_t model_count = pair_models_.size();
+  batch_constants_.resize(model_count);
+  bool batched = settings_.batched_pairs && model_count > 0;
+  for (std::size_t q = 0; q < model_count; ++q) {
+    batch_constants_[q] = detail::batch_constants(models[q], history_dt_s);
+    batch_constants_[q].cohesive_kinematics = Cohesive;
+    batched = batched && batch_constants_[q].law != detail::BatchLaw::none;
+  }
+  const detail::BatchConstants* batch_constants = batch_constants_.data();
+  const bool epsd_batch = Rolling && settings_.model.rolling == RollingLaw::epsd;
   // Pairs inactive in the last pass have empty histories (see inactive_history_empty_version_): the pairs out of
   // reach need no history check unless they had a force.
   const bool inactive_histories_empty = inactive_history_empty_version_ == list_version_;
-  const detail::BatchConstants batch_constants =
-      batched ? detail::batch_constants(models[0], history_dt_s) : detail::BatchConstants{};
   const double dt = history_dt_s;  // spring increments v·dt (0 when re-evaluating the same instant)
   const double half = 0.5 * dt_;
   // The next step's drift (drift_next): the same operations as step()'s drift loop, per block.
@@ -826,35 +834,62 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
     std::vector<WallContact>& buffer = thread_wall_buffers_[thread];
     constexpr std::size_t kLanes = detail::PairBatch::kLanes;
     std::uint32_t pair_of[kLanes], slot_of[kLanes], apart[kLanes];
+    // Several pair models in a run: each pair's model, its lane, the groups of lanes, pass 1's moved separations.
+    std::uint32_t model_of[kLanes], position_of[kLanes], group_model[kLanes];
+    std::size_t group_end[kLanes];
+    unsigned char assigned[kLanes];
+    alignas(64) double moved[kLanes];
     // The batch kernels on the pairs pair_of[0, m): their inputs (the histories from `store`, entries
-    // slot_of[0, m)) gathered into `batch`, then evaluated.
+    // slot_of[0, m)) gathered into `batch` in pair order, then evaluated with each pair's model: one kernel call
+    // when the run holds one model (every run of a one-material bed, the particle pairs of a conveyor), else one
+    // per model on the lanes regrouped by model, the results put back in pair order.
     // cppcheck-suppress passedByValue ; by value: its pointers stay in registers
     auto gather_and_evaluate = [&](std::size_t m, const HistoryStore store) AUGER_DEM_LAMBDA_INLINE {
+      bool uniform = true;
+      if (!single_model) {
+        for (std::size_t q = 0; q < m; ++q) {
+          const std::size_t k = pair_of[q];
+          model_of[q] = static_cast<std::uint32_t>(static_cast<std::size_t>(material[first[k]]) * material_count +
+                                                   static_cast<std::size_t>(material[second[k]]));
+          uniform = uniform && model_of[q] == model_of[0];
+        }
+      }
       for (std::size_t q = 0; q < m; ++q) {
         const std::size_t k = pair_of[q];
+        const std::size_t l = q;  // the lane (regrouped after the gather when the run holds several models)
         const std::uint32_t i = first[k], j = second[k];
-        batch.radius_i[q] = radius[i];
-        batch.radius_j[q] = radius[j];
-        batch.mass_i[q] = mass[i];
-        batch.mass_j[q] = mass[j];
+        batch.radius_i[l] = radius[i];
+        batch.radius_j[l] = radius[j];
+        batch.mass_i[l] = mass[i];
+        batch.mass_j[l] = mass[j];
         const Vec3 dv = v[i] - v[j];
-        batch.dvx[q] = dv.x;
-        batch.dvy[q] = dv.y;
-        batch.dvz[q] = dv.z;
-        batch.wix[q] = w[i].x;
-        batch.wiy[q] = w[i].y;
-        batch.wiz[q] = w[i].z;
-        batch.wjx[q] = w[j].x;
-        batch.wjy[q] = w[j].y;
-        batch.wjz[q] = w[j].z;
+        batch.dvx[l] = dv.x;
+        batch.dvy[l] = dv.y;
+        batch.dvz[l] = dv.z;
+        batch.wix[l] = w[i].x;
+        batch.wiy[l] = w[i].y;
+        batch.wiz[l] = w[i].z;
+        batch.wjx[l] = w[j].x;
+        batch.wjy[l] = w[j].y;
+        batch.wjz[l] = w[j].z;
         const std::size_t slot = slot_of[q];
         const Vec3& spring = store.springs[slot];
-        batch.spring_x[q] = spring.x;
-        batch.spring_y[q] = spring.y;
-        batch.spring_z[q] = spring.z;
+        batch.spring_x[l] = spring.x;
+        batch.spring_y[l] = spring.y;
+        batch.spring_z[l] = spring.z;
+        if (epsd_batch) {
+          // The rolling spring and I_r (1/I_r = Σ 1/(I_k + m_k r_k²)) as evaluate_pair forms it.
+          const Vec3 rolling_spring = store.colds != nullptr ? store.colds[slot].rolling_spring_torque_nm : Vec3{};
+          batch.rolling_x[l] = rolling_spring.x;
+          batch.rolling_y[l] = rolling_spring.y;
+          batch.rolling_z[l] = rolling_spring.z;
+          const double ri = inertia[i] + mass[i] * radius[i] * radius[i];
+          const double rj = inertia[j] + mass[j] * radius[j] * radius[j];
+          batch.rolling_inertia[l] = ri * rj / (ri + rj);
+        }
         if constexpr (Cohesive) {
-          batch.history_touching[q] = store.states[slot].touching;
-          batch.contact_radius[q] = store.states[slot].contact_radius_m;
+          batch.history_touching[l] = store.states[slot].touching;
+          batch.contact_radius[l] = store.states[slot].contact_radius_m;
           // R*^{1/3}, one cube root per distinct (r_i, r_j, m_i, m_j) in a row (R* as evaluate_pair forms it).
           if (radius[i] != memo_radius_i || radius[j] != memo_radius_j || mass[i] != memo_mass_i ||
               mass[j] != memo_mass_j) {
@@ -868,14 +903,55 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             const double inverse_all = 1.0 / (radius_product * contact_distance * mass_sum);
             memo_batch_cbrt_r_eff = std::cbrt(radius_product * radius_product * mass_sum * inverse_all);
           }
-          batch.cbrt_r_eff[q] = memo_batch_cbrt_r_eff;
+          batch.cbrt_r_eff[l] = memo_batch_cbrt_r_eff;
         }
       }
-      if constexpr (Cohesive) {
-        detail::evaluate_jkr_mindlin_batch(batch_constants, batch, m);
-      } else {
-        detail::evaluate_hertz_mindlin_batch(batch_constants, batch, m);
+      if (uniform) {
+        detail::evaluate_pair_batch(batch_constants[single_model || m == 0 ? 0 : model_of[0]], batch, 0, m);
+        return;
       }
+      // Several models: the lanes grouped by model in order of first appearance (position_of), one kernel call
+      // per group, the results put back in pair order.
+      std::size_t groups = 0, filled = 0;
+      for (std::size_t q = 0; q < m; ++q) assigned[q] = 0;
+      for (std::size_t q0 = 0; q0 < m; ++q0) {
+        if (assigned[q0] != 0) continue;
+        const std::uint32_t model = model_of[q0];
+        for (std::size_t q = q0; q < m; ++q) {
+          if (assigned[q] != 0 || model_of[q] != model) continue;
+          assigned[q] = 1;
+          position_of[q] = static_cast<std::uint32_t>(filled++);
+        }
+        group_model[groups] = model;
+        group_end[groups++] = filled;
+      }
+      auto to_groups = [&](auto* lanes) {
+        for (std::size_t q = 0; q < m; ++q) std::memcpy(&moved[position_of[q]], &lanes[q], sizeof(double));
+        std::memcpy(lanes, moved, m * sizeof(double));
+      };
+      auto to_pair_order = [&](auto* lanes) {
+        for (std::size_t q = 0; q < m; ++q) std::memcpy(&moved[q], &lanes[position_of[q]], sizeof(double));
+        std::memcpy(lanes, moved, m * sizeof(double));
+      };
+      for (double* lanes : {batch.dx, batch.dy, batch.dz, batch.dist2, batch.radius_i, batch.radius_j, batch.mass_i,
+                            batch.mass_j, batch.dvx, batch.dvy, batch.dvz, batch.wix, batch.wiy, batch.wiz, batch.wjx,
+                            batch.wjy, batch.wjz, batch.spring_x, batch.spring_y, batch.spring_z, batch.rolling_x,
+                            batch.rolling_y, batch.rolling_z, batch.rolling_inertia, batch.contact_radius,
+                            batch.cbrt_r_eff}) {
+        to_groups(lanes);
+      }
+      to_groups(batch.history_touching);
+      std::size_t begin_lane = 0;
+      for (std::size_t group = 0; group < groups; ++group) {
+        detail::evaluate_pair_batch(batch_constants[group_model[group]], batch, begin_lane, group_end[group]);
+        begin_lane = group_end[group];
+      }
+      for (double* lanes : {batch.fx, batch.fy, batch.fz, batch.tix, batch.tiy, batch.tiz, batch.tjx, batch.tjy,
+                            batch.tjz, batch.spring_x, batch.spring_y, batch.spring_z, batch.rolling_x, batch.rolling_y,
+                            batch.rolling_z, batch.contact_radius}) {
+        to_pair_order(lanes);
+      }
+      to_pair_order(batch.state);
     };
     // Lane s's outcome into entry `slot` of `store` (flag and history); true when the pair has a force.
     // cppcheck-suppress passedByValue ; by value: its pointers stay in registers
@@ -887,9 +963,15 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
       }
       store.active[slot] = 1;
       store.springs[slot] = Vec3{batch.spring_x[s], batch.spring_y[s], batch.spring_z[s]};
+      if (epsd_batch && store.colds != nullptr) {
+        store.colds[slot].rolling_spring_torque_nm = Vec3{batch.rolling_x[s], batch.rolling_y[s], batch.rolling_z[s]};
+      }
       if constexpr (Cohesive) {
-        store.states[slot].touching = 1;
-        store.states[slot].contact_radius_m = batch.contact_radius[s];
+        // A Hertz pair model among JKR ones keeps its state as the scalar Hertz branch does.
+        if (single_model || batch_constants[model_of[s]].law == detail::BatchLaw::jkr_mindlin) {
+          store.states[slot].touching = 1;
+          store.states[slot].contact_radius_m = batch.contact_radius[s];
+        }
       }
       return true;
     };
@@ -962,8 +1044,9 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
           for (std::size_t s = 0; s < m; ++s) {
             if (!store_lane(s, slot_of[s], incoming_store)) continue;
             const std::uint32_t j = second[pair_of[s]];
-            force[j] -= Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
-            torque[j] += Vec3{batch.tjx[s], batch.tjy[s], batch.tjz[s]};
+            const std::size_t l = s;  // the lanes are in pair order
+            force[j] -= Vec3{batch.fx[l], batch.fy[l], batch.fz[l]};
+            torque[j] += Vec3{batch.tjx[l], batch.tjy[l], batch.tjz[l]};
           }
         }
       } else {
@@ -995,9 +1078,10 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
             ++pair_active;
             const std::uint32_t i = first[k], j = second[k];
             PairOutput result;
-            result.force_n = Vec3{batch.fx[s], batch.fy[s], batch.fz[s]};
-            result.torque_first_nm = Vec3{batch.tix[s], batch.tiy[s], batch.tiz[s]};
-            result.torque_second_nm = Vec3{batch.tjx[s], batch.tjy[s], batch.tjz[s]};
+            const std::size_t l = s;  // the lanes are in pair order
+            result.force_n = Vec3{batch.fx[l], batch.fy[l], batch.fz[l]};
+            result.torque_first_nm = Vec3{batch.tix[l], batch.tiy[l], batch.tiz[l]};
+            result.torque_second_nm = Vec3{batch.tjx[l], batch.tjy[l], batch.tjz[l]};
             if (keep_outputs) output[k] = result;
             force[i] += result.force_n;
             torque[i] += result.torque_first_nm;

@@ -1,10 +1,9 @@
 #pragma once
-// Hertz–Mindlin and JKR–Mindlin contacts evaluated several pairs at once (SIMD over pairs), for the force pass
-// of simulation.cpp
-// (an engine detail, public so that tests call it). The arithmetic is evaluate_contact's (contact_model.hpp) for
-// the slots it covers, operation for operation and in the same order, without fused multiply–adds: every lane
-// gives the bits the scalar path gives (tests/dem/test_pair_batch.cpp compares them), whatever instruction set
-// runs it.
+// Hertz– and JKR–Mindlin contacts with rolling resistance (none, constant torque, EPSD) evaluated several pairs
+// at once (SIMD over pairs), for the force pass of simulation.cpp (an engine detail, public so that tests call
+// it). The lanes compose the contact kernels of contact/kernels.hpp as evaluate_contact (contact_model.hpp) does
+// for the slots they cover, in the same order and without fused multiply–adds: every lane gives the bits the
+// scalar path gives (tests/dem/test_pair_batch.cpp compares them), whatever instruction set runs it.
 #include <cstddef>
 #include <cstdint>
 
@@ -14,11 +13,19 @@
 
 namespace auger::dem::detail {
 
-/// Constants of one PairModel with the `mindlin` tangential slot and no rolling, Hertz or JKR normal law.
+/// The laws a batch kernel evaluates for a model, or none when the batch does not cover it exactly (another
+/// tangential slot than `mindlin`, own-spin rolling).
+enum class BatchLaw { none, hertz_mindlin, jkr_mindlin };
+/// Rolling resistance of a batch (RollingLaw::none, constant_torque or epsd).
+enum class BatchRolling { none, constant_torque, epsd };
+
+/// Constants of one PairModel that a batch kernel reads.
 struct BatchConstants {
-  double four_thirds_e_eff_pa = 0.0;  ///< (4/3)·E*: Hertz (4/3)E*·a·δ, JKR repulsive part (4/3)E*·a³/R*
-  double two_e_eff_pa = 0.0;          ///< 2E*, the normal stiffness 2E*a
-  double eight_g_eff_pa = 0.0;        ///< 8G*, the tangential stiffness 8G*a
+  BatchLaw law = BatchLaw::none;
+  BatchRolling rolling = BatchRolling::none;
+  double four_thirds_e_eff_pa = 0.0;  ///< PairModel::four_thirds_e_eff_pa
+  double two_e_eff_pa = 0.0;          ///< PairModel::two_e_eff_pa
+  double eight_g_eff_pa = 0.0;        ///< PairModel::eight_g_eff_pa
   double damping_prefactor = 0.0;     ///< PairModel::damping_prefactor
   double tangential_damping_factor = 0.0;
   double friction = 0.0;  ///< μ_s
@@ -27,11 +34,14 @@ struct BatchConstants {
   double jkr_c = 0.0, jkr_turn_coefficient = 0.0, jkr_adhesion_coefficient = 0.0, break_off_coefficient = 0.0;
   double cap_offset_per_radius = 0.0;
   bool thornton_cap = true;  ///< FrictionCap::thornton_offset (else repulsive_part)
+  // Rolling resistance.
+  double rolling_friction = 0.0;       ///< μ_r
+  double rolling_damping_ratio = 0.0;  ///< EPSD η_r
+  /// Hertz lanes form R* and m* as the scalar loop of a cohesive pass does (one division shared with 1/R*), so
+  /// that a non-cohesive model among cohesive ones gives the scalar bits too. Set by the force pass.
+  bool cohesive_kinematics = false;
 };
 
-/// The law a batch kernel evaluates for `model`, or none when evaluate_hertz_mindlin_batch and
-/// evaluate_jkr_mindlin_batch do not cover it exactly (another tangential slot, rolling resistance).
-enum class BatchLaw { none, hertz_mindlin, jkr_mindlin };
 BatchLaw batch_law(const PairModel& model) noexcept;
 BatchConstants batch_constants(const PairModel& model, double dt_s) noexcept;
 
@@ -41,11 +51,12 @@ inline constexpr LaneState lane_untouched = contact::state_untouched;  ///< no f
 inline constexpr LaneState lane_separated = contact::state_separated;  ///< no force, history reset
 inline constexpr LaneState lane_contact = contact::state_contact;      ///< force; the history gets the new state
 
-/// Structure-of-arrays input and output of up to kLanes pairs. The caller fills the inputs of lanes [0, count):
-/// separation d = x_i − x_j (minimum image) and its square, radii, masses, v_i − v_j, ω_i, ω_j and the stored
-/// tangential spring; for JKR also the history's touching flag and contact radius and R*^{1/3}. The kernel
-/// writes, per lane, the LaneState, the force on i, the torques on i and j, the updated spring and (JKR) the
-/// contact radius (meaningful only where the state is lane_contact).
+/// Structure-of-arrays input and output of up to kLanes pairs. The caller fills the inputs of the lanes it
+/// evaluates: separation d = x_i − x_j (minimum image) and its square, radii, masses, v_i − v_j, ω_i, ω_j and
+/// the stored tangential spring; for JKR also the history's touching flag and contact radius and R*^{1/3}; for
+/// EPSD the rolling spring torque and the rolling inertia I_r (1/I_r = Σ 1/(I_k + m_k r_k²)). The kernel writes,
+/// per lane, the LaneState, the force on i, the torques on i and j (lever and rolling), the updated spring,
+/// (JKR) the contact radius and (EPSD) the rolling spring (meaningful only where the state is lane_contact).
 struct PairBatch {
   static constexpr std::size_t kLanes = 64;
   alignas(64) double dx[kLanes], dy[kLanes], dz[kLanes], dist2[kLanes];
@@ -53,6 +64,7 @@ struct PairBatch {
   alignas(64) double dvx[kLanes], dvy[kLanes], dvz[kLanes];
   alignas(64) double wix[kLanes], wiy[kLanes], wiz[kLanes], wjx[kLanes], wjy[kLanes], wjz[kLanes];
   alignas(64) double spring_x[kLanes], spring_y[kLanes], spring_z[kLanes];
+  alignas(64) double rolling_x[kLanes], rolling_y[kLanes], rolling_z[kLanes], rolling_inertia[kLanes];
   alignas(64) double fx[kLanes], fy[kLanes], fz[kLanes];
   alignas(64) double tix[kLanes], tiy[kLanes], tiz[kLanes], tjx[kLanes], tjy[kLanes], tjz[kLanes];
   alignas(64) double contact_radius[kLanes], cbrt_r_eff[kLanes];
@@ -63,11 +75,11 @@ struct PairBatch {
   alignas(64) std::int64_t solving[kLanes];
 };
 
-/// Evaluates the Hertz–Mindlin lanes [0, count) of `batch` (count <= PairBatch::kLanes). Runs the widest instruction
-/// set the processor has among those it was built for (x86-64: AVX2 or the baseline); the results do not depend on it.
-void evaluate_hertz_mindlin_batch(const BatchConstants& constants, PairBatch& batch, std::size_t count) noexcept;
-/// The same for JKR–Mindlin (evaluate_contact's cohesive branch, its Newton solve lane by lane).
-void evaluate_jkr_mindlin_batch(const BatchConstants& constants, PairBatch& batch, std::size_t count) noexcept;
+/// Evaluates lanes [begin, end) of `batch` (end <= PairBatch::kLanes) with the laws of `constants` (law not
+/// none). Runs the widest instruction set the processor has among those it was built for (x86-64: AVX2 or the
+/// baseline); the results do not depend on it.
+void evaluate_pair_batch(const BatchConstants& constants, PairBatch& batch, std::size_t begin,
+                         std::size_t end) noexcept;
 
 /// For tests: `true` makes the kernels run their baseline variant even where the processor has a wider one.
 /// Returns whether a wider variant exists here (so that a test knows whether it compared two variants).

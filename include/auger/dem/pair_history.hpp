@@ -129,6 +129,8 @@ class PairHistories {
   /// The springs and the contact states, for the batch kernels' gather and scatter.
   Vec3* springs() noexcept { return spring_.data(); }
   PairContactState* states() noexcept { return state_.data(); }
+  /// The cold parts (null without them), for the batch kernels' EPSD rolling spring.
+  PairHistoryCold* colds() noexcept { return has_cold_ ? cold_.data() : nullptr; }
 
  private:
   std::vector<Vec3> spring_;

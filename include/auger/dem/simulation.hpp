@@ -11,6 +11,7 @@
 
 #include "auger/dem/contact_model.hpp"
 #include "auger/dem/neighbor_list.hpp"
+#include "auger/dem/pair_batch.hpp"
 #include "auger/dem/pair_history.hpp"
 #include "auger/dem/particles.hpp"
 #include "auger/dem/wall.hpp"
@@ -36,6 +37,10 @@ struct SimulationSettings {
   /// that removes no particle between steps may set false: the pass then stores only the pairs that cross a
   /// thread's block (which it needs itself), and remove_particles refuses with an InputError once forces exist.
   bool keep_pair_forces = true;
+  /// Evaluate the particle–particle pairs through the batched kernels where they cover the model (pair_batch.hpp;
+  /// every law except `mindlin_deresiewicz` and own-spin rolling). false: the scalar loop, which gives the same
+  /// bits (the tests compare the two).
+  bool batched_pairs = true;
 };
 
 /// Force and torque (about the origin) that the particles exert on one wall, summed over the last force
@@ -173,6 +178,8 @@ class Simulation {
   std::vector<InteractionProperties> interactions_;
   std::vector<unsigned char> interaction_set_;
   std::vector<PairModel> pair_models_;
+  /// Per entry of pair_models_, the batch kernels' constants (refreshed by every force pass: they hold its dt).
+  std::vector<detail::BatchConstants> batch_constants_;
   std::vector<std::unique_ptr<Wall>> walls_;
   std::vector<WallLoad> wall_loads_;
   ParticleArrays particles_;

@@ -23,15 +23,15 @@ constexpr std::array<LawEntry<TangentialLaw>, 3> kTangential{{
 }};
 constexpr std::array<LawEntry<RollingLaw>, 4> kRolling{{
     {"none", RollingLaw::none, "no rolling resistance"},
-    {"constant_torque", RollingLaw::constant_torque, "model A of Ai et al. 2011: -mu_r R* F_cap along the relative rolling"},
+    {"constant_torque", RollingLaw::constant_torque,
+     "model A of Ai et al. 2011: -mu_r R* F_cap along the relative rolling"},
     {"epsd", RollingLaw::epsd, "model C of Ai et al. 2011: elastic-plastic spring-dashpot"},
     {"own_spin", RollingLaw::own_spin, "EDEM's standard: -mu_r F_cap R_k along each particle's own spin"},
 }};
 constexpr std::array<LawEntry<DampingLaw>, 3> kDamping{{
     {"restitution_elastic", DampingLaw::restitution_elastic, "restitution damping on the stiffness 2E*a (default)"},
     {"none", DampingLaw::none, "no viscous damping"},
-    {"restitution_overlap", DampingLaw::restitution_overlap,
-     "restitution damping on 2E*sqrt(R* delta) (not with JKR)"},
+    {"restitution_overlap", DampingLaw::restitution_overlap, "restitution damping on 2E*sqrt(R* delta) (not with JKR)"},
 }};
 constexpr std::array<LawEntry<FrictionCap>, 2> kFrictionCap{{
     {"thornton_offset", FrictionCap::thornton_offset, "mu (F_n + 2F_c), Thornton 1991 (default)"},

@@ -145,8 +145,8 @@ AUGER_KERNEL Vec3 rotated_onto_tangent_plane(const Vec3& v, const Vec3& n) noexc
 /// The `mindlin` tangential law: the spring ξ (already in the tangent plane) grows by v_t·dt, F_t = −S_t ξ −
 /// η_t v_t with S_t = 8G*a (Mindlin 1949), capped at `limit` = μ·F_cap (Coulomb); while sliding the force is the
 /// capped one and ξ carries it alone (−F_t/S_t, zero when S_t = 0). Returns F_t; `spring` is updated.
-AUGER_KERNEL Vec3 mindlin_spring_force(Vec3& spring, const Vec3& v_t, double dt_s, double s_t,
-                                       double eta_t, double limit) noexcept {
+AUGER_KERNEL Vec3 mindlin_spring_force(Vec3& spring, const Vec3& v_t, double dt_s, double s_t, double eta_t,
+                                       double limit) noexcept {
   spring += v_t * dt_s;
   Vec3 f_t = -s_t * spring - eta_t * v_t;
   const double f_t_length2 = norm2(f_t);

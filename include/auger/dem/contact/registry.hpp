@@ -33,14 +33,28 @@ std::span<const LawEntry<JkrBreakOff>> break_off_rules() noexcept;
 /// The table of a slot by its enum type (normal_laws() for NormalLaw, ...).
 template <class Law>
 std::span<const LawEntry<Law>> law_table() noexcept;
-template <> inline std::span<const LawEntry<NormalLaw>> law_table<NormalLaw>() noexcept { return normal_laws(); }
-template <> inline std::span<const LawEntry<TangentialLaw>> law_table<TangentialLaw>() noexcept {
+template <>
+inline std::span<const LawEntry<NormalLaw>> law_table<NormalLaw>() noexcept {
+  return normal_laws();
+}
+template <>
+inline std::span<const LawEntry<TangentialLaw>> law_table<TangentialLaw>() noexcept {
   return tangential_laws();
 }
-template <> inline std::span<const LawEntry<RollingLaw>> law_table<RollingLaw>() noexcept { return rolling_laws(); }
-template <> inline std::span<const LawEntry<DampingLaw>> law_table<DampingLaw>() noexcept { return damping_laws(); }
-template <> inline std::span<const LawEntry<FrictionCap>> law_table<FrictionCap>() noexcept { return friction_caps(); }
-template <> inline std::span<const LawEntry<JkrBreakOff>> law_table<JkrBreakOff>() noexcept {
+template <>
+inline std::span<const LawEntry<RollingLaw>> law_table<RollingLaw>() noexcept {
+  return rolling_laws();
+}
+template <>
+inline std::span<const LawEntry<DampingLaw>> law_table<DampingLaw>() noexcept {
+  return damping_laws();
+}
+template <>
+inline std::span<const LawEntry<FrictionCap>> law_table<FrictionCap>() noexcept {
+  return friction_caps();
+}
+template <>
+inline std::span<const LawEntry<JkrBreakOff>> law_table<JkrBreakOff>() noexcept {
   return break_off_rules();
 }
 
