@@ -1,11 +1,13 @@
-// Hertz–Mindlin and JKR–Mindlin contacts several pairs at once: the lane loops below are evaluate_contact
-// (contact_model.hpp) for a Hertz normal law (Hertz 1882; Johnson, Contact Mechanics 1985, §4.2) or JKR (Johnson,
-// Kendall & Roberts 1971, the contact radius from the overlap by the same safeguarded Newton solve), restitution
-// damping on the elastic stiffness and the `mindlin` spring (Mindlin 1949) with the Coulomb cap, written
-// branch-free so that the compiler vectorises them. Built with -fno-math-errno -fno-trapping-math
-// (src/dem/CMakeLists.txt): sqrt stays IEEE-exact, only errno and the ban on speculating an operation go, which
-// is what lets the loops vectorise. No fused multiply–add is enabled in any variant, so every lane rounds as the
-// scalar code does.
+// Hertz– and JKR–Mindlin contacts with rolling resistance several pairs at once: the lane loops below compose the
+// contact kernels (contact/kernels.hpp) as evaluate_contact (contact_model.hpp) does, for a Hertz normal law or
+// JKR (the contact radius from the overlap by the same safeguarded Newton steps), restitution damping on the
+// elastic stiffness, the `mindlin` spring with the Coulomb cap and rolling resistance none, constant torque or
+// EPSD; the kernels are branch-free, so the compiler vectorises the loops (AUGER_INDEPENDENT_LANES, i.e. `GCC
+// ivdep`, on the force loops: with `omp simd` there GCC 12 privatises the kernels' Vec3 locals into per-lane
+// arrays and gives up, "no vectype"; the state and Newton loops keep `omp simd` for their reductions). Built with
+// -fno-math-errno -fno-trapping-math (src/dem/CMakeLists.txt): sqrt stays IEEE-exact, only errno and the ban on
+// speculating an operation go, which is what lets the loops vectorise. No fused multiply–add is enabled in any
+// variant, so every lane rounds as the scalar code does.
 #include "auger/dem/pair_batch.hpp"
 
 #include <algorithm>
@@ -16,17 +18,22 @@ namespace auger::dem::detail {
 
 BatchLaw batch_law(const PairModel& model) noexcept {
   if (model.choice.tangential != TangentialLaw::mindlin) return BatchLaw::none;
-  if (model.choice.rolling != RollingLaw::none && model.rolling_friction > 0.0) return BatchLaw::none;
+  if (model.choice.rolling == RollingLaw::own_spin && model.rolling_friction > 0.0) return BatchLaw::none;
   // evaluate_contact takes the cohesive branch exactly when model.cohesive() (JKR with γ > 0).
   return model.cohesive() ? BatchLaw::jkr_mindlin : BatchLaw::hertz_mindlin;
 }
 
 BatchConstants batch_constants(const PairModel& model, double dt_s) noexcept {
   BatchConstants c;
-  // The same products as evaluate_contact's left-to-right expressions (4.0 / 3.0 * E * a * δ, 2.0 * E * a, ...).
-  c.four_thirds_e_eff_pa = 4.0 / 3.0 * model.e_eff_pa;
-  c.two_e_eff_pa = 2.0 * model.e_eff_pa;
-  c.eight_g_eff_pa = 8.0 * model.g_eff_pa;
+  c.law = batch_law(model);
+  // evaluate_contact applies rolling resistance only with μ_r > 0.
+  const bool rolling = model.choice.rolling != RollingLaw::none && model.rolling_friction > 0.0;
+  c.rolling = !rolling
+                  ? BatchRolling::none
+                  : (model.choice.rolling == RollingLaw::epsd ? BatchRolling::epsd : BatchRolling::constant_torque);
+  c.four_thirds_e_eff_pa = model.four_thirds_e_eff_pa;
+  c.two_e_eff_pa = model.two_e_eff_pa;
+  c.eight_g_eff_pa = model.eight_g_eff_pa;
   c.damping_prefactor = model.damping_prefactor;
   c.tangential_damping_factor = model.tangential_damping_factor;
   c.friction = model.friction;
@@ -37,6 +44,8 @@ BatchConstants batch_constants(const PairModel& model, double dt_s) noexcept {
   c.break_off_coefficient = model.break_off_coefficient;
   c.cap_offset_per_radius = model.cap_offset_per_radius;
   c.thornton_cap = model.choice.friction_cap == FrictionCap::thornton_offset;
+  c.rolling_friction = model.rolling_friction;
+  c.rolling_damping_ratio = model.rolling_damping_ratio;
   return c;
 }
 
@@ -47,89 +56,90 @@ namespace {
 #else
 #define AUGER_BATCH_INLINE inline
 #endif
+// The lanes are independent: no loop-carried dependence for the vectoriser to fear.
+#if defined(__clang__)
+#define AUGER_INDEPENDENT_LANES _Pragma("clang loop vectorize(enable)")
+#elif defined(__GNUC__)
+#define AUGER_INDEPENDENT_LANES _Pragma("GCC ivdep")
+#else
+#define AUGER_INDEPENDENT_LANES
+#endif
 
 // Unit normal, relative contact-point velocity and levers of lane l (force_pass's evaluate_pair).
 struct LaneKinematics {
-  double nx, ny, nz, ux, uy, uz, overlap, lever_i, lever_j;
+  Vec3 n, u;
+  double overlap, lever_i, lever_j;
 };
 AUGER_BATCH_INLINE LaneKinematics lane_normal_and_velocity(const PairBatch& b, std::size_t l, double dist,
                                                            double contact_distance) noexcept {
   LaneKinematics k;
   const double inverse_dist = 1.0 / dist;
-  k.nx = b.dx[l] * inverse_dist;
-  k.ny = b.dy[l] * inverse_dist;
-  k.nz = b.dz[l] * inverse_dist;
+  k.n = Vec3{b.dx[l], b.dy[l], b.dz[l]} * inverse_dist;
   k.overlap = contact_distance - dist;
   k.lever_i = b.radius_i[l] - 0.5 * k.overlap;
   k.lever_j = b.radius_j[l] - 0.5 * k.overlap;
-  const double sx = b.wix[l] * k.lever_i + b.wjx[l] * k.lever_j;
-  const double sy = b.wiy[l] * k.lever_i + b.wjy[l] * k.lever_j;
-  const double sz = b.wiz[l] * k.lever_i + b.wjz[l] * k.lever_j;
-  k.ux = b.dvx[l] - (sy * k.nz - sz * k.ny);
-  k.uy = b.dvy[l] - (sz * k.nx - sx * k.nz);
-  k.uz = b.dvz[l] - (sx * k.ny - sy * k.nx);
+  // (v_i − v_j) − (l_i ω_i + l_j ω_j) × n: one cross product.
+  const Vec3 s = Vec3{b.wix[l], b.wiy[l], b.wiz[l]} * k.lever_i + Vec3{b.wjx[l], b.wjy[l], b.wjz[l]} * k.lever_j;
+  k.u = Vec3{b.dvx[l], b.dvy[l], b.dvz[l]} - cross(s, k.n);
   return k;
 }
 
-// Damping, the Mindlin spring with its Coulomb cap, the force on i and the lever torques, from the contact
-// radius a, the elastic normal force and the force that caps friction (evaluate_contact after the normal law).
-AUGER_BATCH_INLINE void lane_damping_tangential_and_output(const BatchConstants& c, PairBatch& b, std::size_t l,
-                                                           const LaneKinematics& k, double m_eff, double a,
-                                                           double elastic, double cap_normal) noexcept {
-  const double nx = k.nx, ny = k.ny, nz = k.nz, ux = k.ux, uy = k.uy, uz = k.uz;
-  const double v_n = ux * nx + uy * ny + uz * nz;
-  const double eta_n = c.damping_prefactor * std::sqrt(c.two_e_eff_pa * a * m_eff);
-  const double f_n = elastic - eta_n * v_n;
-  cap_normal = cap_normal < 0.0 ? 0.0 : cap_normal;
-  // rotate_onto_tangent_plane (contact_laws.hpp), its early returns as selects.
-  double xx = b.spring_x[l], xy = b.spring_y[l], xz = b.spring_z[l];
-  const double out_of_plane = nx * xx + ny * xy + nz * xz;
-  const double px = xx - nx * out_of_plane, py = xy - ny * out_of_plane, pz = xz - nz * out_of_plane;
-  const double in_plane2 = px * px + py * py + pz * pz;
-  const double ratio = out_of_plane * out_of_plane / in_plane2;
-  const double stretch = ratio < 1e-8 ? 1.0 + 0.5 * ratio : std::sqrt(1.0 + ratio);
-  const bool rotate = out_of_plane != 0.0;
-  const bool rescale = in_plane2 > 0.0;
-  xx = rotate ? (rescale ? px * stretch : px) : xx;
-  xy = rotate ? (rescale ? py * stretch : py) : xy;
-  xz = rotate ? (rescale ? pz * stretch : pz) : xz;
-  // Spring increment, F_t = −8G*a ξ − η_t v_t, Coulomb cap μ·F_cap keeping only the spring that carries it.
-  const double vtx = ux - nx * v_n, vty = uy - ny * v_n, vtz = uz - nz * v_n;
-  const double dt = c.dt_s;
-  xx += vtx * dt;
-  xy += vty * dt;
-  xz += vtz * dt;
-  const double s_t = c.eight_g_eff_pa * a;
-  const double eta_t = eta_n * c.tangential_damping_factor;
-  double ftx = xx * -s_t - eta_t * vtx, fty = xy * -s_t - eta_t * vty, ftz = xz * -s_t - eta_t * vtz;
-  const double limit = c.friction * cap_normal;
-  const double ft2 = ftx * ftx + fty * fty + ftz * ftz;
-  const bool sliding = ft2 > limit * limit;
-  const double scale = limit / std::sqrt(ft2);
-  ftx = sliding ? ftx * scale : ftx;
-  fty = sliding ? fty * scale : fty;
-  ftz = sliding ? ftz * scale : ftz;
-  const double back = -1.0 / s_t;
-  const bool stiff = s_t > 0.0;
-  b.spring_x[l] = sliding ? (stiff ? ftx * back : 0.0) : xx;
-  b.spring_y[l] = sliding ? (stiff ? fty * back : 0.0) : xy;
-  b.spring_z[l] = sliding ? (stiff ? ftz * back : 0.0) : xz;
-  // Force on i, and the torques −l_i n × F_t and −l_j n × F_t.
-  b.fx[l] = nx * f_n + ftx;
-  b.fy[l] = ny * f_n + fty;
-  b.fz[l] = nz * f_n + ftz;
-  const double qx = ny * ftz - nz * fty, qy = nz * ftx - nx * ftz, qz = nx * fty - ny * ftx;
-  b.tix[l] = qx * -k.lever_i;
-  b.tiy[l] = qy * -k.lever_i;
-  b.tiz[l] = qz * -k.lever_i;
-  b.tjx[l] = qx * -k.lever_j;
-  b.tjy[l] = qy * -k.lever_j;
-  b.tjz[l] = qz * -k.lever_j;
+// Damping, the Mindlin spring with its Coulomb cap, rolling resistance, the force on i and the torques, from the
+// normal law's result (evaluate_contact after the normal law, through the same kernels).
+template <BatchRolling Rolling, bool Cohesive, bool ThorntonCap>
+AUGER_BATCH_INLINE void lane_output(const BatchConstants& c, PairBatch& b, std::size_t l, const LaneKinematics& k,
+                                    double m_eff, double r_eff, const contact::NormalForce& normal) noexcept {
+  const Vec3& n = k.n;
+  const double a = normal.contact_radius_m;
+  const double v_n = dot(k.u, n);
+  const double eta_n = contact::normal_damping_coefficient(c.damping_prefactor, c.two_e_eff_pa, a, m_eff);
+  const double f_n = normal.elastic_n - eta_n * v_n;
+  const double cap_normal = contact::friction_cap_normal(normal, Cohesive, ThorntonCap, c.cap_offset_per_radius, r_eff);
+  Vec3 spring = contact::rotated_onto_tangent_plane(Vec3{b.spring_x[l], b.spring_y[l], b.spring_z[l]}, n);
+  const Vec3 v_t = k.u - n * v_n;
+  const Vec3 f_t = contact::mindlin_spring_force(spring, v_t, c.dt_s, c.eight_g_eff_pa * a,
+                                                 eta_n * c.tangential_damping_factor, c.friction * cap_normal);
+  b.spring_x[l] = spring.x;
+  b.spring_y[l] = spring.y;
+  b.spring_z[l] = spring.z;
+  // Force on i, and the torques −l_i n × F_t + τ_roll on i and −l_j n × F_t − τ_roll on j.
+  const Vec3 f = n * f_n + f_t;
+  b.fx[l] = f.x;
+  b.fy[l] = f.y;
+  b.fz[l] = f.z;
+  const Vec3 q = cross(n, f_t);
+  Vec3 torque_i = q * -k.lever_i, torque_j = q * -k.lever_j;
+  if constexpr (Rolling != BatchRolling::none) {
+    const Vec3 relative_spin{b.wix[l] - b.wjx[l], b.wiy[l] - b.wjy[l], b.wiz[l] - b.wjz[l]};
+    const Vec3 omega_roll = contact::rolling_velocity(relative_spin, n);
+    const double torque_limit = c.rolling_friction * r_eff * cap_normal;
+    Vec3 rolling;
+    if constexpr (Rolling == BatchRolling::constant_torque) {
+      rolling = contact::constant_rolling_torque(omega_roll, torque_limit);
+    } else {
+      Vec3 m_k = contact::rotated_onto_tangent_plane(Vec3{b.rolling_x[l], b.rolling_y[l], b.rolling_z[l]}, n);
+      rolling = contact::epsd_rolling_torque(m_k, omega_roll, c.two_e_eff_pa * a, c.rolling_friction, r_eff, c.dt_s,
+                                             torque_limit, c.rolling_damping_ratio, b.rolling_inertia[l]);
+      b.rolling_x[l] = m_k.x;
+      b.rolling_y[l] = m_k.y;
+      b.rolling_z[l] = m_k.z;
+    }
+    torque_i += rolling;
+    torque_j -= rolling;
+  }
+  b.tix[l] = torque_i.x;
+  b.tiy[l] = torque_i.y;
+  b.tiz[l] = torque_i.z;
+  b.tjx[l] = torque_j.x;
+  b.tjy[l] = torque_j.y;
+  b.tjz[l] = torque_j.z;
 }
 
-AUGER_BATCH_INLINE void hertz_mindlin_lanes(const BatchConstants& c, PairBatch& b, std::size_t count) noexcept {
-#pragma omp simd
-  for (std::size_t l = 0; l < count; ++l) {
+template <BatchRolling Rolling, bool CohesiveKinematics>
+AUGER_BATCH_INLINE void hertz_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin,
+                                    std::size_t end) noexcept {
+  AUGER_INDEPENDENT_LANES
+  for (std::size_t l = begin; l < end; ++l) {
     // R* = r_i r_j/(r_i + r_j), m* = m_i m_j/(m_i + m_j) from one shared division, as evaluate_pair.
     const double dist = std::sqrt(b.dist2[l]);
     const double ri = b.radius_i[l], rj = b.radius_j[l], mi = b.mass_i[l], mj = b.mass_j[l];
@@ -137,23 +147,30 @@ AUGER_BATCH_INLINE void hertz_mindlin_lanes(const BatchConstants& c, PairBatch& 
     const LaneKinematics k = lane_normal_and_velocity(b, l, dist, contact_distance);
     const double mass_sum = mi + mj;
     const double radius_product = ri * rj;
-    const double inverse_sums = 1.0 / (contact_distance * mass_sum);
-    const double r_eff = radius_product * mass_sum * inverse_sums;
-    const double m_eff = mi * mj * contact_distance * inverse_sums;
-    // Hertz: a = √(R*δ), F = (4/3)E*·a·δ; no contact (history reset) at δ <= 0.
-    b.state[l] = !(k.overlap <= 0.0) ? lane_contact : lane_separated;
-    const double a = std::sqrt(r_eff * k.overlap);
-    const double elastic = c.four_thirds_e_eff_pa * a * k.overlap;
-    lane_damping_tangential_and_output(c, b, l, k, m_eff, a, elastic, elastic);
+    double r_eff = 0.0, m_eff = 0.0;
+    if constexpr (CohesiveKinematics) {
+      const double inverse_all = 1.0 / (radius_product * contact_distance * mass_sum);
+      r_eff = radius_product * radius_product * mass_sum * inverse_all;
+      m_eff = mi * mj * radius_product * contact_distance * inverse_all;
+    } else {
+      const double inverse_sums = 1.0 / (contact_distance * mass_sum);
+      r_eff = radius_product * mass_sum * inverse_sums;
+      m_eff = mi * mj * contact_distance * inverse_sums;
+    }
+    // Hertz; no contact (history reset) at δ <= 0.
+    b.state[l] = contact::hertz_state(k.overlap);
+    const contact::NormalForce normal = contact::hertz_normal(k.overlap, r_eff, c.four_thirds_e_eff_pa);
+    lane_output<Rolling, false, true>(c, b, l, k, m_eff, r_eff, normal);
   }
 }
 
-// JKR force 4E*a³/(3R*) − 4√(πγE*)a^{3/2} from the solved √a, the friction cap (Thornton's offset or the
-// repulsive part), damping and the tangential spring.
-template <bool ThorntonCap>
-AUGER_BATCH_INLINE void jkr_force_lanes(const BatchConstants& c, PairBatch& b, std::size_t count) noexcept {
-#pragma omp simd
-  for (std::size_t l = 0; l < count; ++l) {
+// JKR force from the solved √a, the friction cap (Thornton's offset or the repulsive part), damping, the
+// tangential spring and rolling resistance.
+template <BatchRolling Rolling, bool ThorntonCap>
+AUGER_BATCH_INLINE void jkr_force_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin,
+                                        std::size_t end) noexcept {
+  AUGER_INDEPENDENT_LANES
+  for (std::size_t l = begin; l < end; ++l) {
     const double dist = std::sqrt(b.dist2[l]);
     const double contact_distance = b.radius_i[l] + b.radius_j[l];
     const LaneKinematics k = lane_normal_and_velocity(b, l, dist, contact_distance);
@@ -161,22 +178,19 @@ AUGER_BATCH_INLINE void jkr_force_lanes(const BatchConstants& c, PairBatch& b, s
     const double radius_product = b.radius_i[l] * b.radius_j[l];
     const double inverse_all = 1.0 / (radius_product * contact_distance * (mi + mj));
     const double m_eff = mi * mj * radius_product * contact_distance * inverse_all;
-    const double x = b.sqrt_radius[l];
-    const double a = x * x;
-    b.contact_radius[l] = a;
-    const double repulsive = c.four_thirds_e_eff_pa * a * a * a * b.inverse_r_eff[l];
-    const double elastic = repulsive - c.jkr_adhesion_coefficient * a * x;
-    const double offset_cap = elastic + c.cap_offset_per_radius * b.r_eff[l];
-    const double cap_normal = ThorntonCap ? offset_cap : repulsive;
-    lane_damping_tangential_and_output(c, b, l, k, m_eff, a, elastic, cap_normal);
+    const contact::NormalForce normal =
+        contact::jkr_normal(b.sqrt_radius[l], b.inverse_r_eff[l], c.four_thirds_e_eff_pa, c.jkr_adhesion_coefficient);
+    b.contact_radius[l] = normal.contact_radius_m;
+    lane_output<Rolling, true, ThorntonCap>(c, b, l, k, m_eff, b.r_eff[l], normal);
   }
 }
 
-AUGER_BATCH_INLINE void jkr_mindlin_lanes(const BatchConstants& c, PairBatch& b, std::size_t count) noexcept {
-  // 1. The state of each lane and the start of the Newton solve on x = √a (jkr_sqrt_contact_radius).
+template <BatchRolling Rolling>
+AUGER_BATCH_INLINE void jkr_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin, std::size_t end) noexcept {
+  // 1. The state of each lane (break-off included) and the start of the Newton solve on x = √a.
   std::int64_t any_fallback = 0;
 #pragma omp simd reduction(| : any_fallback)
-  for (std::size_t l = 0; l < count; ++l) {
+  for (std::size_t l = begin; l < end; ++l) {
     const double dist = std::sqrt(b.dist2[l]);
     const double ri = b.radius_i[l], rj = b.radius_j[l], mi = b.mass_i[l], mj = b.mass_j[l];
     const double contact_distance = ri + rj;
@@ -189,25 +203,25 @@ AUGER_BATCH_INLINE void jkr_mindlin_lanes(const BatchConstants& c, PairBatch& b,
     b.inverse_r_eff[l] = contact_distance * contact_distance * mass_sum * inverse_all;
     b.overlap[l] = overlap;
     const double cbrt_r = b.cbrt_r_eff[l];
-    const bool untouched = b.history_touching[l] == 0 && overlap < 0.0;
-    const bool separated = !untouched && overlap < c.break_off_coefficient * cbrt_r;
-    b.state[l] = untouched ? lane_untouched : (separated ? lane_separated : lane_contact);
+    const contact::ContactState state =
+        contact::jkr_state(b.history_touching[l] != 0, overlap, c.break_off_coefficient * cbrt_r);
+    b.state[l] = state;
     const double x_turn = c.jkr_turn_coefficient * cbrt_r;
     const double guess = b.contact_radius[l];
     const double x = guess > 0.0 ? std::sqrt(guess) : 0.0;
-    const bool fallback = !untouched && !separated && !(x >= 1.001 * x_turn);
+    const bool solve = state == contact::state_contact;
+    const bool fallback = solve && contact::jkr_needs_fresh_start(x, x_turn);
     b.sqrt_radius[l] = x;
     b.sqrt_turn[l] = x_turn;
-    b.solving[l] = (!untouched && !separated) ? (fallback ? 2 : 1) : 0;
+    b.solving[l] = solve ? (fallback ? 2 : 1) : 0;
     any_fallback |= fallback ? 1 : 0;
   }
   // A start above the root where the last radius is no good (fresh contacts): one cube root each.
   if (any_fallback != 0) {
-    for (std::size_t l = 0; l < count; ++l) {
+    for (std::size_t l = begin; l < end; ++l) {
       if (b.solving[l] != 2) continue;
       b.solving[l] = 1;
-      const double r = b.r_eff[l];
-      b.sqrt_radius[l] = std::max(std::cbrt(2.0 * c.jkr_c * r), std::sqrt(std::sqrt(2.0 * r * std::abs(b.overlap[l]))));
+      b.sqrt_radius[l] = contact::jkr_newton_start(b.overlap[l], b.r_eff[l], c.jkr_c);
     }
   }
   // 2. Newton steps, all lanes together, each lane stopping exactly where the scalar solve stops.
@@ -215,44 +229,66 @@ AUGER_BATCH_INLINE void jkr_mindlin_lanes(const BatchConstants& c, PairBatch& b,
   for (int iteration = 0; iteration < 100; ++iteration) {
     std::int64_t still = 0;
 #pragma omp simd reduction(| : still)
-    for (std::size_t l = 0; l < count; ++l) {
-      const double x = b.sqrt_radius[l], inv_r = b.inverse_r_eff[l], x_turn = b.sqrt_turn[l];
-      const double x3 = x * x * x;
-      const double f = x3 * x * inv_r - jkr_c * x - b.overlap[l];
-      const double slope = 4.0 * x3 * inv_r - jkr_c;
-      const bool flat = !(slope > 0.0);  // at the turning point to round-off: x stays
-      const double inverse_slope = 1.0 / slope;
-      const double correction = f * inverse_slope;
-      const double step = x - correction;
-      const bool clamp = step < x_turn;
-      const double next = clamp ? x_turn : step;
-      const double curvature_over_slope = 6.0 * x * x * inv_r * inverse_slope;
-      const bool converged = !clamp && curvature_over_slope * correction * correction <= 1e-17 * x;
-      const bool settled = std::abs(x - next) <= 1e-15 * x;
+    for (std::size_t l = begin; l < end; ++l) {
+      const double x = b.sqrt_radius[l];
+      const contact::JkrNewtonStep step =
+          contact::jkr_newton_step(x, b.inverse_r_eff[l], jkr_c, b.overlap[l], b.sqrt_turn[l]);
       const bool active = b.solving[l] != 0;
-      b.sqrt_radius[l] = active && !flat ? next : x;
-      const bool go_on = active && !flat && !converged && !settled;
+      b.sqrt_radius[l] = active ? step.sqrt_radius : x;
+      const bool go_on = active && step.go_on;
       b.solving[l] = go_on ? 1 : 0;
       still |= go_on ? 1 : 0;
     }
     if (still == 0) break;
   }
-  // 3. JKR force, friction cap, damping and the tangential spring (one loop per cap: no branch inside).
+  // 3. JKR force, friction cap, damping, the tangential spring, rolling (one loop per cap: no branch inside).
   if (c.thornton_cap) {
-    jkr_force_lanes<true>(c, b, count);
+    jkr_force_lanes<Rolling, true>(c, b, begin, end);
   } else {
-    jkr_force_lanes<false>(c, b, count);
+    jkr_force_lanes<Rolling, false>(c, b, begin, end);
+  }
+}
+
+template <BatchRolling Rolling>
+AUGER_BATCH_INLINE void law_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin, std::size_t end) noexcept {
+  if (c.law == BatchLaw::jkr_mindlin) {
+    jkr_lanes<Rolling>(c, b, begin, end);
+  } else if (c.cohesive_kinematics) {
+    hertz_lanes<Rolling, true>(c, b, begin, end);
+  } else {
+    hertz_lanes<Rolling, false>(c, b, begin, end);
+  }
+}
+
+AUGER_BATCH_INLINE void rolling_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin,
+                                      std::size_t end) noexcept {
+  switch (c.rolling) {
+    case BatchRolling::none:
+      law_lanes<BatchRolling::none>(c, b, begin, end);
+      break;
+    case BatchRolling::constant_torque:
+      law_lanes<BatchRolling::constant_torque>(c, b, begin, end);
+      break;
+    case BatchRolling::epsd:
+      law_lanes<BatchRolling::epsd>(c, b, begin, end);
+      break;
+  }
+}
+
+// From lane 0 (a run with one pair model, the usual case) the loops start on the arrays' alignment: a copy with
+// begin = 0 known saves the vectoriser's peeling for alignment (callgrind, 20k Hertz bed: 14 % of the kernel).
+AUGER_BATCH_INLINE void all_lanes(const BatchConstants& c, PairBatch& b, std::size_t begin, std::size_t end) noexcept {
+  if (begin == 0) {
+    rolling_lanes(c, b, 0, end);
+  } else {
+    rolling_lanes(c, b, begin, end);
   }
 }
 
 #if defined(__GNUC__) && defined(__x86_64__)
-__attribute__((target("avx2"))) void hertz_mindlin_lanes_avx2(const BatchConstants& c, PairBatch& b,
-                                                              std::size_t count) noexcept {
-  hertz_mindlin_lanes(c, b, count);
-}
-__attribute__((target("avx2"))) void jkr_mindlin_lanes_avx2(const BatchConstants& c, PairBatch& b,
-                                                            std::size_t count) noexcept {
-  jkr_mindlin_lanes(c, b, count);
+__attribute__((target("avx2"))) void all_lanes_avx2(const BatchConstants& c, PairBatch& b, std::size_t begin,
+                                                    std::size_t end) noexcept {
+  all_lanes(c, b, begin, end);
 }
 std::atomic<bool> baseline_only{false};  // tests: run the baseline variant on an AVX2 processor too
 bool processor_has_avx2() noexcept {
@@ -273,24 +309,15 @@ bool use_baseline_batch_kernels(bool baseline) noexcept {
 #endif
 }
 
-void evaluate_hertz_mindlin_batch(const BatchConstants& constants, PairBatch& batch, std::size_t count) noexcept {
+void evaluate_pair_batch(const BatchConstants& constants, PairBatch& batch, std::size_t begin,
+                         std::size_t end) noexcept {
 #if defined(__GNUC__) && defined(__x86_64__)
   if (processor_has_avx2()) {
-    hertz_mindlin_lanes_avx2(constants, batch, count);
+    all_lanes_avx2(constants, batch, begin, end);
     return;
   }
 #endif
-  hertz_mindlin_lanes(constants, batch, count);
-}
-
-void evaluate_jkr_mindlin_batch(const BatchConstants& constants, PairBatch& batch, std::size_t count) noexcept {
-#if defined(__GNUC__) && defined(__x86_64__)
-  if (processor_has_avx2()) {
-    jkr_mindlin_lanes_avx2(constants, batch, count);
-    return;
-  }
-#endif
-  jkr_mindlin_lanes(constants, batch, count);
+  all_lanes(constants, batch, begin, end);
 }
 
 }  // namespace auger::dem::detail
