@@ -14,6 +14,9 @@
 // pieces; a convex piece holds at most one interior minimum, found by a bracketed Newton iteration on f', a
 // concave piece only end-point minima. Windows are visited outward from the turn nearest the query and pruned by
 // the lower bound min h, which grows monotonically from turn to turn. The result is the exact global minimum.
+//
+// Rejection. Before any of this, `find_contacts` bounds the distance from below without a library call (see
+// flight_lower_bound_sq) and skips a start whose bound is beyond the sphere's reach; the exact path is unchanged.
 #include "auger/dem/helicoid.hpp"
 
 #include <algorithm>
@@ -23,6 +26,7 @@
 #include <sstream>
 #include <utility>
 
+#include "auger/core/approx_atan2.hpp"
 #include "auger/core/error.hpp"
 #include "auger/core/units.hpp"
 
@@ -42,14 +46,16 @@ struct CrossTerm {
 // Radial segment [rs, ro] seen from radius r: squared distance in the transverse plane at relative angle x.
 // Written with sin²(x/2) so that nothing cancels when the point is close to the rim or the shaft.
 inline CrossTerm cross_term(double r, double rs, double ro, double x) {
-  const double c = std::cos(x), s = std::sin(x);
+  // x = ±0 (the turn's own half-plane, the usual end of an interval): cos 0 = 1, sin ±0 = ±0 exactly, no call.
+  const bool zero = x == 0.0;
+  const double c = zero ? 1.0 : std::cos(x), s = zero ? x : std::sin(x);
   const double rho = r * c;
   if (rho > ro) {
-    const double h = std::sin(0.5 * x);
+    const double h = zero ? 0.5 * x : std::sin(0.5 * x);
     return {(r - ro) * (r - ro) + 4.0 * r * ro * h * h, 2.0 * r * ro * s, 2.0 * r * ro * c};
   }
   if (rho >= rs) return {r * r * s * s, 2.0 * r * r * s * c, 2.0 * r * r * (c * c - s * s)};
-  const double h = std::sin(0.5 * x);
+  const double h = zero ? 0.5 * x : std::sin(0.5 * x);
   return {(r - rs) * (r - rs) + 4.0 * r * rs * h * h, 2.0 * r * rs * s, 2.0 * r * rs * c};
 }
 
@@ -91,9 +97,15 @@ void minimise_on_segment(const HelixProblem& p, double ye, double ya, double yb,
   const auto add = [&](double v) {
     if (v > ya && v < yb) breaks[n++] = v;
   };
-  if (p.r > p.ro) add(std::acos(p.ro / p.r));  // g: outer piece ends
-  if (p.r > p.rs) add(std::acos(p.rs / p.r));  // g: middle piece ends
-  if (yb > 0.25 * pi) {  // both inflection angles lie beyond π/4
+  // The piece ends acos(v) of g, skipped without the call when they cannot fall below yb: acos v >= √(2(1 − v))
+  // (acos v = y has 2(1 − v) = 4 sin²(y/2) <= y²); the factor 1 + 1e-6 covers the round-off of both sides.
+  const auto add_piece_end = [&](double v) {
+    if (2.0 * (1.0 - v) >= yb * yb * (1.0 + 1e-6)) return;
+    add(std::acos(v));
+  };
+  if (p.r > p.ro) add_piece_end(p.ro / p.r);  // g: outer piece ends
+  if (p.r > p.rs) add_piece_end(p.rs / p.r);  // g: middle piece ends
+  if (yb > 0.25 * pi) {                       // both inflection angles lie beyond π/4
     const double r2 = p.r * p.r;
     if (p.b2 < r2) add(0.5 * std::acos(-p.b2 / r2));  // inflection of r² sin²y + b²(...)²
     const double rrs = p.r * p.rs;
@@ -295,6 +307,10 @@ HelicoidScrew::HelicoidScrew(const HelicoidGeometry& g, double speed_rpm, double
   lead_per_rad_ = chirality_ * g.pitch_m / two_pi;
   mid_start_m_ = g.flight_start_m + half_thickness_;
   span_rad_ = two_pi * (g.flight_end_m - g.flight_start_m - g.flight_thickness_m) / g.pitch_m;
+  inv_lead_per_rad_ = 1.0 / lead_per_rad_;
+  half_thickness_rad_ = half_thickness_ / std::abs(lead_per_rad_);
+  for (int k = 0; k < g.starts; ++k)
+    start_phase_rad_[static_cast<std::size_t>(k)] = g.phase_rad + two_pi * k / g.starts;
 }
 
 HelicoidScrew::Query HelicoidScrew::to_body(const Vec3& q) const {
@@ -346,6 +362,44 @@ HelixProblem make_problem(double s_q, double r, double phi_q, double phase_k, do
 }
 
 }  // namespace
+
+// In turn window m the squared distance is f = g + h (header comment). With D = max(|α_c − 2πm| − τ, 0) the window's
+// minimum lies at u = |α − 2πm| ∈ [0, D], where h >= b²(D − u)² and g >= r² sin²u (the distance to the line of the
+// cross-section) >= r²k²u² for u <= E = min(D, 1.4), k = 1 − E²/6 <= sin E / E (sin x >= x − x³/6); for u > E,
+// g >= r² sin²E >= r²k²E². So f >= min over u of a u² + b²(E − u)², a = r²k², which is B = a b² E²/(a + b²) (the
+// minimum of a sum of two quadratics). B grows with D (E k(E) grows while E < √2), so the nearest turn gives the
+// smallest; g >= dr², the radial gap to [rs, ro], gives max(dr², B). The finite flight only restricts α.
+// α_c mod 2π needs the query's body angle: approx_atan2, whose error (and the round-off of α_c's terms) is taken
+// off D. Returns 0 (no bound) for a non-finite or huge angle.
+double HelicoidScrew::flight_lower_bound_sq(double s, double x1, double x2, double r, int k) const {
+  const double b2 = lead_per_rad_ * lead_per_rad_;
+  const double phase_k = start_phase_rad_[static_cast<std::size_t>(k)];
+  const double axial_rad = (s - mid_start_m_) * inv_lead_per_rad_;
+  const double theta = axial_rad + phase_k - (approx_atan2(x2, x1) - angle_rad_);  // ≡ α_c (mod 2π)
+  if (!(std::abs(theta) < 1e15)) return 0.0;
+  constexpr double inv_two_pi = 1.0 / two_pi;
+  const double turns = static_cast<double>(static_cast<long long>(theta * inv_two_pi + std::copysign(0.5, theta)));
+  const double delta = std::abs(theta - two_pi * turns);
+  const double slack_rad =
+      approx_atan2_max_error_rad + 1e-13 * (std::abs(axial_rad) + std::abs(angle_rad_) + std::abs(phase_k) + 10.0);
+  const double D = std::max(delta - half_thickness_rad_ - slack_rad, 0.0);
+  const double E = std::min(D, 1.4);
+  const double kE = 1.0 - E * E * (1.0 / 6.0);
+  const double a = r * r * kE * kE;
+  const double bound = a * b2 * E * E / (a + b2);
+  const double dr = std::max(r - r_outer_, 0.0) + std::max(r_shaft_ - r, 0.0);  // at most one term is positive
+  return std::max(dr * dr, bound);
+}
+
+double HelicoidScrew::flight_distance_lower_bound(const Vec3& qlab, int k) const {
+  if (k < 0 || k >= geometry_.starts)
+    throw InputError("helicoid screw", "start index " + std::to_string(k) + " is outside 0.." +
+                                           std::to_string(geometry_.starts - 1),
+                     "ask for a start of this screw");
+  const Vec3 d = qlab - geometry_.axis_origin;
+  const double x1 = dot(d, e1_), x2 = dot(d, e2_);
+  return std::sqrt(flight_lower_bound_sq(dot(d, axis_), x1, x2, std::sqrt(x1 * x1 + x2 * x2), k));
+}
 
 // Closest point of start k's flight. Exterior: global minimum of the sweep distance. Interior: the nearest of the
 // two face sheets, the rim, the root band (if exposed) and the two end faces.
@@ -559,6 +613,23 @@ void HelicoidScrew::find_contacts(const Vec3& centre, double radius, double rang
     c.patch = patch;
     out.push_back(c);
   };
+  // Rejection without a library call: the shaft's distance is at least its radial or axial gap, a flight's at least
+  // flight_lower_bound_sq. A part counts as near unless its bound is at least the reach plus 1e-12 m (round-off of
+  // the bound; NaN counts as near, so that to_body reports it).
+  const Vec3 offset = centre - geometry_.axis_origin;
+  const double s_fast = dot(offset, axis_), x1 = dot(offset, e1_), x2 = dot(offset, e2_);
+  const double r_fast = std::sqrt(x1 * x1 + x2 * x2);
+  const double far = std::max(reach, 0.0) + 1e-12;
+  const bool shaft_far =
+      std::max(r_fast - r_shaft_, std::max(geometry_.shaft_start_m - s_fast, s_fast - geometry_.shaft_end_m)) >= far;
+  unsigned near_starts = 0;
+  if (std::isfinite(s_fast) && std::isfinite(r_fast)) {
+    for (int k = 0; k < geometry_.starts; ++k)
+      if (!(flight_lower_bound_sq(s_fast, x1, x2, r_fast, k) >= far * far)) near_starts |= 1U << k;
+  } else {
+    near_starts = ~0U;
+  }
+  if (shaft_far && near_starts == 0U) return;
   const Query q = to_body(centre);
   {
     // Cheap rejection before building the shaft's point: the distance is at least the radial or axial gap.
@@ -570,6 +641,7 @@ void HelicoidScrew::find_contacts(const Vec3& centre, double radius, double rang
   }
   const AxialTarget slab{0.0, half_thickness_};
   for (int k = 0; k < geometry_.starts; ++k) {
+    if (!(near_starts & (1U << k))) continue;
     const double phase_k = geometry_.phase_rad + two_pi * k / geometry_.starts;
     HelixProblem p =
         make_problem(q.s, q.r, q.phi, phase_k, mid_start_m_, span_rad_, lead_per_rad_, r_shaft_, r_outer_);

@@ -1,7 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 
+#include "auger/core/approx_atan2.hpp"
 #include "auger/core/error.hpp"
 #include "auger/core/math.hpp"
 #include "auger/core/units.hpp"
@@ -40,4 +44,31 @@ TEST(InputError, MessageNamesPlaceValueAndFix) {
   EXPECT_NE(m.find("case.toml:12"), std::string::npos);
   EXPECT_NE(m.find("densty"), std::string::npos);
   EXPECT_NE(m.find("did you mean"), std::string::npos);
+}
+
+// The bound the helicoid's rejection test relies on: |approx_atan2 − atan2| <= approx_atan2_max_error_rad, on a dense
+// grid of directions (every octant, the octant edges and tan(π/8) where the reduction switches) and at several scales.
+TEST(ApproxAtan2, ErrorWithinItsBoundEverywhere) {
+  double worst = 0.0;
+  const int n = 200000;
+  for (const double scale : {1e-30, 1e-3, 1.0, 1e3}) {
+    for (int i = 0; i <= n; ++i) {
+      const double a = -std::numbers::pi + 2.0 * std::numbers::pi * i / n;
+      const double x = scale * std::cos(a), y = scale * std::sin(a);
+      const double err = std::abs(approx_atan2(y, x) - std::atan2(y, x));
+      worst = std::max(worst, std::min(err, std::abs(err - 2.0 * std::numbers::pi)));  // ±π are one direction
+    }
+  }
+  for (const double t : {0.41421356237309503, 0.41421356237309509, 1.0, 0.0, 1e-300}) {
+    for (const double sx : {-1.0, 1.0}) {
+      for (const double sy : {-1.0, 1.0}) {
+        worst = std::max(worst, std::abs(approx_atan2(sy * t, sx) - std::atan2(sy * t, sx)));
+        worst = std::max(worst, std::abs(approx_atan2(sy, sx * t) - std::atan2(sy, sx * t)));
+      }
+    }
+  }
+  std::printf("approx_atan2: largest error %.3g rad (bound %.3g)\n", worst, approx_atan2_max_error_rad);
+  EXPECT_LE(worst, approx_atan2_max_error_rad);
+  EXPECT_GT(worst, 1e-8);  // the series is truncated: an error of zero would mean the test compares atan2 with itself
+  EXPECT_EQ(approx_atan2(0.0, 0.0), 0.0);
 }

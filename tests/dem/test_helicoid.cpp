@@ -319,6 +319,111 @@ TEST(Helicoid, ClosestPointMatchesBruteForceSteepAndFlatScrews) {
   flat.flight_end_m = 0.12;
   check_against_brute_force(flat, 0.2, 17);
 }
+// ---------------------------------------------------------------------------------------------------------------
+// The rejection bound of find_contacts: never above the exact distance, and close to it near the faces.
+
+// Random points weighted towards the places where the bound is tight or has a case of its own: just off the faces
+// (the bound ~ the exact distance), at the rim and the root, at the end faces and their angles, between turns, on
+// the axis, beyond the ends and anywhere in the bounding box.
+std::vector<Vec3> bound_points(const HelicoidGeometry& g, double theta, unsigned seed, int count) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  const double chi = g.handedness == Handedness::Right ? 1.0 : -1.0;
+  const double t = g.flight_thickness_m, L = g.pitch_m, rs = 0.5 * g.shaft_diameter_m,
+               ro = 0.5 * g.flight_outer_diameter_m;
+  const double span = two_pi * (g.flight_end_m - g.flight_start_m - t) / L;
+  const auto cyl = [&](double s, double r, double phi) { return Vec3{s, r * std::cos(phi), r * std::sin(phi)}; };
+  std::vector<Vec3> pts;
+  for (int i = 0; i < count; ++i) {
+    const int k = static_cast<int>(U(rng) * g.starts) % g.starts;
+    const int kind = i % 6;
+    // A helix parameter inside the flight, or for the end-face points within 0.3 rad of an end (either side).
+    double u = U(rng) * span;
+    if (kind == 4) u = (U(rng) < 0.5 ? 0.0 : span) + 0.6 * (U(rng) - 0.5);
+    const double phi = g.phase_rad + two_pi * k / g.starts + theta + chi * u;
+    const double s_mid = g.flight_start_m + t / 2 + L * u / two_pi;
+    const double side = U(rng) < 0.5 ? -1.0 : 1.0;
+    if (kind == 0) {  // just off a face, any radius of the flight, its own half-plane or a little aside
+      pts.push_back(
+          cyl(s_mid + side * (t / 2 + 0.006 * U(rng) * U(rng)), rs + (ro - rs) * U(rng), phi + 0.02 * (U(rng) - 0.5)));
+    } else if (kind == 1) {  // at the rim: radius ro ± 5 mm, axial offset up to 2 t
+      pts.push_back(cyl(s_mid + 2.0 * t * (U(rng) - 0.5), ro + 0.01 * (U(rng) - 0.5), phi + 0.05 * (U(rng) - 0.5)));
+    } else if (kind == 2) {  // at the root: radius rs ± 5 mm
+      pts.push_back(cyl(s_mid + 2.0 * t * (U(rng) - 0.5), rs + 0.01 * (U(rng) - 0.5), phi + 0.05 * (U(rng) - 0.5)));
+    } else if (kind == 3) {  // between two turns (or starts): any axial offset within one flight spacing
+      pts.push_back(cyl(s_mid + side * L / g.starts * U(rng), (ro + 0.01) * U(rng), phi));
+    } else if (kind == 4) {  // the end faces and around them
+      pts.push_back(cyl(s_mid + 2.0 * t * (U(rng) - 0.5), (ro + 0.01) * U(rng), phi));
+    } else {  // anywhere in the bounding box, beyond the ends and the rim included
+      const double r = (ro + 0.03) * std::sqrt(U(rng));
+      pts.push_back(
+          cyl(g.flight_start_m - 0.05 + (g.flight_end_m - g.flight_start_m + 0.1) * U(rng), r, two_pi * U(rng)));
+    }
+  }
+  return pts;
+}
+
+// The bound against the exact solver (itself checked against the brute force above) for every start: the bound may
+// exceed the exact distance by at most 1e-12 m, the margin find_contacts adds for the round-off of both sides.
+// Near the faces it must also be useful: within 2 mm of a face sheet (axially) and the flight's radii, at least
+// 0.9 of the exact distance (the loss is the helix-angle factor's series, 1 − E²/6 at E ~ 0.2 rad, and the atan2
+// slack of 1e-6 rad × pitch/2π).
+void check_lower_bound(const HelicoidGeometry& g, double theta, unsigned seed) {
+  HelicoidScrew screw(g, 100.0);
+  screw.set_angle(theta);
+  int checked = 0, near_face = 0, rejected = 0;
+  double worst_excess = -1e300, worst_ratio = 1e300;
+  const double t = g.flight_thickness_m, rs = 0.5 * g.shaft_diameter_m, ro = 0.5 * g.flight_outer_diameter_m;
+  for (const Vec3& q : bound_points(g, theta, seed, 30000)) {
+    for (int k = 0; k < g.starts; ++k) {
+      const double exact = std::max(screw.closest_point_flight_start(q, k).signed_distance, 0.0);
+      const double bound = screw.flight_distance_lower_bound(q, k);
+      ASSERT_GE(bound, 0.0);
+      EXPECT_LE(bound, exact + 1e-12) << "q = (" << q.x << ", " << q.y << ", " << q.z << "), start " << k;
+      worst_excess = std::max(worst_excess, bound - exact);
+      ++checked;
+      if (bound >= 0.003) ++rejected;  // a 3 mm sphere would be skipped
+      // Near a face: the point's axial offset from start k's nearest face sheet, at its own angle, under 2 mm.
+      const double r = std::hypot(q.y, q.z);
+      const SurfacePoint sp = screw.closest_point_flight_start(q, k);
+      if (sp.feature == ScrewFeature::FlightFace && r > rs && r < ro && exact > 1e-4 && exact < 0.002 + t) {
+        ++near_face;
+        worst_ratio = std::min(worst_ratio, bound / exact);
+        EXPECT_GE(bound, 0.9 * exact) << "q = (" << q.x << ", " << q.y << ", " << q.z << "), start " << k;
+      }
+    }
+  }
+  EXPECT_GT(near_face, 1000);
+  std::printf("%d (point, start) pairs: bound − exact <= %.3g m; %d near a face, bound/exact >= %.4f; %d beyond 3 mm\n",
+              checked, worst_excess, near_face, worst_ratio, rejected);
+}
+
+TEST(Helicoid, LowerBoundNeverExceedsTheExactDistanceSingleStartRight) {
+  check_lower_bound(short_screw(1, Handedness::Right), 0.7, 31);
+}
+TEST(Helicoid, LowerBoundNeverExceedsTheExactDistanceDoubleStartLeft) {
+  check_lower_bound(short_screw(2, Handedness::Left), -2.1, 32);
+}
+TEST(Helicoid, LowerBoundNeverExceedsTheExactDistanceFourStartLeft) {
+  check_lower_bound(short_screw(4, Handedness::Left, 2.0), 123.4, 33);
+}
+TEST(Helicoid, LowerBoundNeverExceedsTheExactDistanceStudyConveyor) {
+  HelicoidGeometry g = HelicoidGeometry::study_conveyor();
+  check_lower_bound(g, 0.0, 34);
+  // A screw turned for a long time (angle 1e4 rad, ~1600 revolutions): the angle's round-off is in the slack.
+  check_lower_bound(g, 1.0e4 + 0.3, 35);
+}
+TEST(Helicoid, LowerBoundNeverExceedsTheExactDistanceSteepAndFlatScrews) {
+  HelicoidGeometry steep = short_screw(1, Handedness::Right);
+  steep.pitch_m = 0.3;
+  check_lower_bound(steep, 1.0, 36);
+  HelicoidGeometry flat = short_screw(3, Handedness::Right);
+  flat.pitch_m = 0.02;
+  flat.flight_thickness_m = 0.002;
+  flat.flight_end_m = 0.12;
+  check_lower_bound(flat, 0.2, 37);
+}
+
 
 // ---------------------------------------------------------------------------------------------------------------
 

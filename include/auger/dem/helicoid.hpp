@@ -110,6 +110,10 @@ class HelicoidScrew final : public Wall {
   SurfacePoint closest_point_shaft(const Vec3& q) const;
   /// The nearer of flight and shaft.
   SurfacePoint closest_point(const Vec3& q) const;
+  /// A lower bound on the distance from q to the flight solid of one start [m], never above the exact distance
+  /// (0 inside the flight), computed without a trigonometric library call. `find_contacts` skips a start whose
+  /// bound is beyond the sphere's reach: the far majority of spheres in a conveyor.
+  double flight_distance_lower_bound(const Vec3& q, int start) const;
 
   /// Every screw surface point with signed distance < radius + range from a sphere centre: the shaft (at most one)
   /// and, per start, one point per flight turn within reach (the local minima of the distance), so a sphere in a
@@ -149,6 +153,9 @@ class HelicoidScrew final : public Wall {
   Query to_body(const Vec3& q) const;
   SurfacePoint shaft_point(const Query& q) const;
   Vec3 from_body(double axial_m, double radius_m, double body_angle_rad) const;
+  // Squared lower bound of the distance to start k's flight from the point at axial s, lab-frame transverse
+  // coordinates (x1, x2) along (e1, e2) and radius r (see flight_distance_lower_bound).
+  double flight_lower_bound_sq(double s, double x1, double x2, double r, int k) const;
 
   HelicoidGeometry geometry_;
   double speed_rpm_ = 0.0, omega_rad_s_ = 0.0, initial_angle_rad_ = 0.0, angle_rad_ = 0.0;
@@ -156,6 +163,9 @@ class HelicoidScrew final : public Wall {
   double r_shaft_ = 0.0, r_outer_ = 0.0, half_thickness_ = 0.0, lead_per_rad_ = 0.0;  // b = χ·pitch/(2π)
   double chirality_ = 1.0;  // +1 right-handed, −1 left
   double mid_start_m_ = 0.0, span_rad_ = 0.0;
+  // For flight_lower_bound_sq: 1/b, τ = (t/2)/|b| and each start's phase.
+  double inv_lead_per_rad_ = 0.0, half_thickness_rad_ = 0.0;
+  std::array<double, 4> start_phase_rad_{};
 };
 
 }  // namespace auger::dem
