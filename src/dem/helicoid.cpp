@@ -16,7 +16,7 @@
 // the lower bound min h, which grows monotonically from turn to turn. The result is the exact global minimum.
 //
 // Rejection. Before any of this, `find_contacts` bounds the distance from below without a library call (see
-// flight_lower_bound_sq) and skips a start whose bound is beyond the sphere's reach; the exact path is unchanged.
+// flight_bound) and skips a start whose bound is beyond the sphere's reach; the exact path is unchanged.
 #include "auger/dem/helicoid.hpp"
 
 #include <algorithm>
@@ -370,15 +370,17 @@ HelixProblem make_problem(double s_q, double r, double phi_q, double phase_k, do
 // minimum of a sum of two quadratics). B grows with D (E k(E) grows while E < √2), so the nearest turn gives the
 // smallest; g >= dr², the radial gap to [rs, ro], gives max(dr², B). The finite flight only restricts α.
 // α_c mod 2π needs the query's body angle: approx_atan2, whose error (and the round-off of α_c's terms) is taken
-// off D. Returns 0 (no bound) for a non-finite or huge angle.
-double HelicoidScrew::flight_lower_bound_sq(double s, double x1, double x2, double r, int k) const {
+// off D. The square of the bound is max(radial_sq, num/den) (find_contacts compares without dividing); a non-finite
+// or huge angle gives 0 (no bound).
+HelicoidScrew::FlightBound HelicoidScrew::flight_bound(double s, double x1, double x2, double r, int k) const {
   const double b2 = lead_per_rad_ * lead_per_rad_;
   const double phase_k = start_phase_rad_[static_cast<std::size_t>(k)];
   const double axial_rad = (s - mid_start_m_) * inv_lead_per_rad_;
   const double theta = axial_rad + phase_k - (approx_atan2(x2, x1) - angle_rad_);  // ≡ α_c (mod 2π)
-  if (!(std::abs(theta) < 1e15)) return 0.0;
-  constexpr double inv_two_pi = 1.0 / two_pi;
-  const double turns = static_cast<double>(static_cast<long long>(theta * inv_two_pi + std::copysign(0.5, theta)));
+  if (!(std::abs(theta) < 1e15)) return {0.0, 0.0, 1.0};
+  // Nearest integer of theta/2π by the 1.5·2⁵² shift (exact round-to-nearest for |x| < 2⁵¹, no conversion).
+  constexpr double inv_two_pi = 1.0 / two_pi, round_shift = 6755399441055744.0;
+  const double turns = (theta * inv_two_pi + round_shift) - round_shift;
   const double delta = std::abs(theta - two_pi * turns);
   const double slack_rad =
       approx_atan2_max_error_rad + 1e-13 * (std::abs(axial_rad) + std::abs(angle_rad_) + std::abs(phase_k) + 10.0);
@@ -386,9 +388,8 @@ double HelicoidScrew::flight_lower_bound_sq(double s, double x1, double x2, doub
   const double E = std::min(D, 1.4);
   const double kE = 1.0 - E * E * (1.0 / 6.0);
   const double a = r * r * kE * kE;
-  const double bound = a * b2 * E * E / (a + b2);
   const double dr = std::max(r - r_outer_, 0.0) + std::max(r_shaft_ - r, 0.0);  // at most one term is positive
-  return std::max(dr * dr, bound);
+  return {dr * dr, a * b2 * E * E, a + b2};
 }
 
 double HelicoidScrew::flight_distance_lower_bound(const Vec3& qlab, int k) const {
@@ -398,7 +399,8 @@ double HelicoidScrew::flight_distance_lower_bound(const Vec3& qlab, int k) const
                      "ask for a start of this screw");
   const Vec3 d = qlab - geometry_.axis_origin;
   const double x1 = dot(d, e1_), x2 = dot(d, e2_);
-  return std::sqrt(flight_lower_bound_sq(dot(d, axis_), x1, x2, std::sqrt(x1 * x1 + x2 * x2), k));
+  const FlightBound fb = flight_bound(dot(d, axis_), x1, x2, std::sqrt(x1 * x1 + x2 * x2), k);
+  return std::sqrt(std::max(fb.radial_sq, fb.num / fb.den));
 }
 
 // Closest point of start k's flight. Exterior: global minimum of the sweep distance. Interior: the nearest of the
@@ -614,7 +616,7 @@ void HelicoidScrew::find_contacts(const Vec3& centre, double radius, double rang
     out.push_back(c);
   };
   // Rejection without a library call: the shaft's distance is at least its radial or axial gap, a flight's at least
-  // flight_lower_bound_sq. A part counts as near unless its bound is at least the reach plus 1e-12 m (round-off of
+  // flight_bound. A part counts as near unless its bound is at least the reach plus 1e-12 m (round-off of
   // the bound; NaN counts as near, so that to_body reports it).
   const Vec3 offset = centre - geometry_.axis_origin;
   const double s_fast = dot(offset, axis_), x1 = dot(offset, e1_), x2 = dot(offset, e2_);
@@ -624,8 +626,10 @@ void HelicoidScrew::find_contacts(const Vec3& centre, double radius, double rang
       std::max(r_fast - r_shaft_, std::max(geometry_.shaft_start_m - s_fast, s_fast - geometry_.shaft_end_m)) >= far;
   unsigned near_starts = 0;
   if (std::isfinite(s_fast) && std::isfinite(r_fast)) {
-    for (int k = 0; k < geometry_.starts; ++k)
-      if (!(flight_lower_bound_sq(s_fast, x1, x2, r_fast, k) >= far * far)) near_starts |= 1U << k;
+    for (int k = 0; k < geometry_.starts; ++k) {
+      const FlightBound fb = flight_bound(s_fast, x1, x2, r_fast, k);
+      if (!(fb.radial_sq >= far * far || fb.num >= far * far * fb.den)) near_starts |= 1U << k;
+    }
   } else {
     near_starts = ~0U;
   }

@@ -153,9 +153,12 @@ class HelicoidScrew final : public Wall {
   Query to_body(const Vec3& q) const;
   SurfacePoint shaft_point(const Query& q) const;
   Vec3 from_body(double axial_m, double radius_m, double body_angle_rad) const;
-  // Squared lower bound of the distance to start k's flight from the point at axial s, lab-frame transverse
-  // coordinates (x1, x2) along (e1, e2) and radius r (see flight_distance_lower_bound).
-  double flight_lower_bound_sq(double s, double x1, double x2, double r, int k) const;
+  // Lower bound of the distance to start k's flight from the point at axial s, lab-frame transverse coordinates
+  // (x1, x2) along (e1, e2) and radius r (see flight_distance_lower_bound): its square is max(radial_sq, num/den).
+  struct FlightBound {
+    double radial_sq, num, den;
+  };
+  FlightBound flight_bound(double s, double x1, double x2, double r, int k) const;
 
   HelicoidGeometry geometry_;
   double speed_rpm_ = 0.0, omega_rad_s_ = 0.0, initial_angle_rad_ = 0.0, angle_rad_ = 0.0;
@@ -163,7 +166,7 @@ class HelicoidScrew final : public Wall {
   double r_shaft_ = 0.0, r_outer_ = 0.0, half_thickness_ = 0.0, lead_per_rad_ = 0.0;  // b = χ·pitch/(2π)
   double chirality_ = 1.0;  // +1 right-handed, −1 left
   double mid_start_m_ = 0.0, span_rad_ = 0.0;
-  // For flight_lower_bound_sq: 1/b, τ = (t/2)/|b| and each start's phase.
+  // For flight_bound: 1/b, τ = (t/2)/|b| and each start's phase.
   double inv_lead_per_rad_ = 0.0, half_thickness_rad_ = 0.0;
   std::array<double, 4> start_phase_rad_{};
 };
