@@ -372,7 +372,8 @@ HelixProblem make_problem(double s_q, double r, double phi_q, double phase_k, do
 // α_c mod 2π needs the query's body angle: approx_atan2, whose error (and the round-off of α_c's terms) is taken
 // off D. The square of the bound is max(radial_sq, num/den) (find_contacts compares without dividing); a non-finite
 // or huge angle gives 0 (no bound).
-HelicoidScrew::FlightBound HelicoidScrew::flight_bound(double s, double x1, double x2, double r, int k) const {
+[[gnu::always_inline]] inline HelicoidScrew::FlightBound HelicoidScrew::flight_bound(double s, double x1, double x2,
+                                                                                     double r, int k) const {
   const double b2 = lead_per_rad_ * lead_per_rad_;
   const double phase_k = start_phase_rad_[static_cast<std::size_t>(k)];
   const double axial_rad = (s - mid_start_m_) * inv_lead_per_rad_;
@@ -606,15 +607,6 @@ SurfacePoint HelicoidScrew::closest_point(const Vec3& q) const {
 void HelicoidScrew::find_contacts(const Vec3& centre, double radius, double range,
                                   std::vector<WallContact>& out) const {
   const double reach = radius + range;
-  const auto emit = [&](const SurfacePoint& sp, int patch) {
-    WallContact c;
-    c.distance = sp.signed_distance;
-    c.normal = sp.normal;
-    c.point = sp.point;
-    c.velocity = surface_velocity(sp.point);
-    c.patch = patch;
-    out.push_back(c);
-  };
   // Rejection without a library call: the shaft's distance is at least its radial or axial gap, a flight's at least
   // flight_bound. A part counts as near unless its bound is at least the reach plus 1e-12 m (round-off of
   // the bound; NaN counts as near, so that to_body reports it).
@@ -634,6 +626,22 @@ void HelicoidScrew::find_contacts(const Vec3& centre, double radius, double rang
     near_starts = ~0U;
   }
   if (shaft_far && near_starts == 0U) return;
+  find_contacts_exact(centre, reach, near_starts, out);
+}
+
+// The exact part of find_contacts (a function of its own, so that the rejection path above stays a small leaf
+// without the large frame of this one).
+void HelicoidScrew::find_contacts_exact(const Vec3& centre, double reach, unsigned near_starts,
+                                        std::vector<WallContact>& out) const {
+  const auto emit = [&](const SurfacePoint& sp, int patch) {
+    WallContact c;
+    c.distance = sp.signed_distance;
+    c.normal = sp.normal;
+    c.point = sp.point;
+    c.velocity = surface_velocity(sp.point);
+    c.patch = patch;
+    out.push_back(c);
+  };
   const Query q = to_body(centre);
   {
     // Cheap rejection before building the shaft's point: the distance is at least the radial or axial gap.

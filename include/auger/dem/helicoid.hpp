@@ -159,6 +159,9 @@ class HelicoidScrew final : public Wall {
     double radial_sq, num, den;
   };
   FlightBound flight_bound(double s, double x1, double x2, double r, int k) const;
+  // The exact part of find_contacts for the starts in the bit set `near_starts` and the shaft.
+  void find_contacts_exact(const Vec3& centre, double reach, unsigned near_starts,
+                           std::vector<WallContact>& out) const;
 
   HelicoidGeometry geometry_;
   double speed_rpm_ = 0.0, omega_rad_s_ = 0.0, initial_angle_rad_ = 0.0, angle_rad_ = 0.0;
