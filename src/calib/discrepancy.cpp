@@ -8,6 +8,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "auger/calib/discrepancy_verdict.hpp"
 #include "auger/core/error.hpp"
 #include "auger/core/math.hpp"
 #include "auger/stats/distributions.hpp"
@@ -334,10 +335,14 @@ DiscrepancyReport analyse_discrepancy(const MeasuredData& data, const Discrepanc
   rep.loo_scheme = rep.replicates ? "leave one speed level out" : "leave one row out";
   const auto holdouts = holdout_groups(rep.speed_group, rep.replicates);
   std::ostringstream th;
-  th << "a mechanism is chosen only when its nested F test against the baseline gives p < " << options.alpha
-     << " AND it lowers AICc by more than " << options.min_delta_aicc
+  th << "the baseline is rejected when one of its residual checks (bias, lack of fit, runs by speed, trend and curvature "
+        "with speed, trend with time and each covariate; GLS under AR(1) when time_s is given) fails at the family level "
+     << options.check_family_alpha << " (Bonferroni); a mechanism explains the data when its nested F test gives p < "
+     << options.alpha << " AND it lowers AICc by more than " << options.min_delta_aicc
      << (options.require_loo_gain ? " AND it lowers the " + rep.loo_scheme + " RMSE" : std::string())
-     << " AND its parameters have their physical sign; among those the lowest AICc wins, otherwise `none`";
+     << " AND its parameters have their physical sign AND are identified (95 % intervals exclude zero, a critical speed "
+        "inside the measured range) AND its own residuals pass the same checks; mechanisms within "
+     << options.ambiguity_delta_aicc << " AICc of the best that explains are tied (ambiguous)";
   rep.threshold = th.str();
 
   auto library = standard_mechanisms(data, options.settings);
@@ -379,62 +384,17 @@ DiscrepancyReport analyse_discrepancy(const MeasuredData& data, const Discrepanc
     c.aicc = aicc(c.rss, n, c.k);
     c.loo_predicted = loo_predictions(data, options.freedom, *m, r.x, holdouts);
     c.loo_rmse = rms(data.mass_flow_kg_s - c.loo_predicted);
+    c.fitted_x = r.x;
+    c.checks = check_residuals(data, data.mass_flow_kg_s - r.predicted, c.k, rep.speed_group, options.check_family_alpha);
     if (c.mechanism_parameters > 0) c.implausible = m->implausible(c.parameters);
+    if (c.mechanism_parameters > 0 && c.converged) c.unidentified = m->unidentified(c.parameters, data);
     if (c.converged && c.mechanism_parameters > 0) c.reading = m->reading(c.parameters, data, adjusted_baseline(data, options.freedom, r.x));
     else if (c.mechanism_parameters == 0) c.reading = m->reading({}, data, r.predicted);
     else c.reading = "the fit did not reach a stationary point (GSL: " + r.status + ")";
     if (!c.implausible.empty()) c.reading += " — not physical: " + c.implausible;
     rep.candidates.push_back(std::move(c));
   }
-  CandidateResult& base = rep.candidates.front();
-  for (auto& c : rep.candidates) {
-    if (!c.applicable) continue;
-    c.delta_aicc = base.aicc - c.aicc;
-    if (c.name == "none") continue;
-    c.f_test = nested_f_test(base.rss, base.k, c.rss, c.k, n);
-    c.passes_threshold = c.converged && c.implausible.empty() && c.f_test.available && c.f_test.p_value < options.alpha &&
-                         c.delta_aicc > options.min_delta_aicc && (!options.require_loo_gain || c.loo_rmse < base.loo_rmse);
-  }
-  rep.chosen = 0;
-  for (std::size_t i = 1; i < rep.candidates.size(); ++i)
-    if (rep.candidates[i].passes_threshold && rep.candidates[i].aicc < rep.candidates[rep.chosen].aicc) rep.chosen = i;
-  rep.candidates[rep.chosen].chosen = true;
-  rep.baseline = base;
-
-  rep.before = diagnose_residuals(data, base.predicted, base.k, rep.speed_group, options.diagnostic_alpha);
-  const auto& ch = rep.candidates[rep.chosen];
-  rep.after = diagnose_residuals(data, ch.predicted, ch.k, rep.speed_group, options.diagnostic_alpha);
-
-  // Sentences.
-  auto& s = rep.summary;
-  s.push_back("Baseline '" + data.baseline_name + "' with freedom " + to_string(options.freedom) + " on " + std::to_string(n) +
-              " rows at " + std::to_string(rep.speed_levels) + " speeds: RMSE " + fmt(base.rmse) + " kg/s, " + rep.loo_scheme +
-              " RMSE " + fmt(base.loo_rmse) + " kg/s, bias (measured - predicted) " + fmt(base.bias) + " kg/s.");
-  for (const auto& p : rep.before.patterns) s.push_back("Residual pattern: " + p + ".");
-  for (const auto& c : rep.candidates)
-    if (!c.applicable) s.push_back("Skipped " + c.name + ": " + c.not_applicable_reason + ".");
-  if (rep.chosen == 0) {
-    const CandidateResult* best = nullptr;
-    for (const auto& c : rep.candidates)
-      if (c.applicable && c.name != "none" && (!best || c.aicc < best->aicc)) best = &c;
-    std::string why = "No mechanism clears the threshold (" + rep.threshold + ")";
-    if (best)
-      why += "; the closest is " + best->name + " (F-test p " + fmt_p(best->f_test.p_value) + ", ΔAICc " + fmt(best->delta_aicc, 2) +
-             ", LOO RMSE " + fmt(best->loo_rmse) + " vs " + fmt(base.loo_rmse) + " kg/s)";
-    s.push_back(why + ". Chosen: none — trust the baseline within its RMSE of " + fmt(base.rmse) + " kg/s.");
-  } else {
-    s.push_back("Chosen mechanism: " + ch.name + " — " + ch.explanation + ".");
-    s.push_back("Physical reading: " + ch.reading + ".");
-    s.push_back("Gain: " + rep.loo_scheme + " RMSE " + fmt(base.loo_rmse) + " -> " + fmt(ch.loo_rmse) + " kg/s (" +
-                fmt(100 * (1 - ch.loo_rmse / base.loo_rmse), 2) + " % lower), F-test p " + fmt_p(ch.f_test.p_value) +
-                ", ΔAICc " + fmt(ch.delta_aicc, 3) + ".");
-    if (!(ch.loo_rmse < base.loo_rmse))
-      s.push_back("Caution: with one speed level held out, the refitted " + ch.name + " predicts it worse than the baseline (" +
-                  rep.loo_scheme + " RMSE " + fmt(ch.loo_rmse) + " vs " + fmt(base.loo_rmse) +
-                  " kg/s): the mechanism needs every measured level to be placed (typically a roll-off whose critical speed "
-                  "lies near the top of the range); trust it inside the measured range, do not extrapolate it.");
-    for (const auto& p : rep.after.patterns) s.push_back("After the extension: " + p + ".");
-  }
+  decide_verdict(rep, data, options, library, holdouts);
   return rep;
 }
 

@@ -189,7 +189,12 @@ ReducedModelJudgement judge_reduced_against_truth(const ReducedModelCard& card, 
   ReducedModelJudgement j;
   j.report = analyse_discrepancy(data, options);
   const auto& ch = j.report.chosen_candidate();
-  j.selected = ch.name;
+  j.verdict = to_string(j.report.verdict);
+  j.selected = j.report.verdict == Verdict::explained ? ch.name : j.verdict;
+  if (j.report.verdict == Verdict::ambiguous) {
+    j.selected += ":";
+    for (std::size_t i = 0; i < j.report.ambiguous_with.size(); ++i) j.selected += (i ? "+" : " ") + j.report.ambiguous_with[i];
+  }
   j.base_rmse = j.report.baseline.rmse;
   j.base_loo_rmse = j.report.baseline.loo_rmse;
   j.extended_rmse = ch.rmse;

@@ -42,6 +42,15 @@ double smooth_positive_part(double x, double width) { return 0.5 * (x + std::sqr
 
 std::string Mechanism::not_applicable_reason(const MeasuredData&, BaselineFreedom) const { return {}; }
 std::string Mechanism::implausible(const std::vector<ParameterEstimate>&) const { return {}; }
+std::string Mechanism::unidentified(const std::vector<ParameterEstimate>& estimates, const MeasuredData&) const {
+  const std::size_t km = parameters().size();
+  for (std::size_t i = estimates.size() - std::min(km, estimates.size()); i < estimates.size(); ++i) {
+    const auto& p = estimates[i];
+    if (!(p.ci_low > 0 || p.ci_high < 0) || !std::isfinite(p.ci_low) || !std::isfinite(p.ci_high))
+      return "the 95 % interval of " + p.name + " (" + format_value(p.ci_low) + " to " + format_value(p.ci_high) + ") includes zero";
+  }
+  return {};
+}
 
 namespace {
 
@@ -216,6 +225,17 @@ class CentrifugalRolloff final : public Mechanism {
     if (!(p[p.size() - 2].estimate > 0)) return "the roll-off slope is not positive: efficiency does not fall";
     if (!(p.back().estimate > 0)) return "the critical Froude number is not positive";
     return {};
+  }
+  std::string unidentified(const std::vector<ParameterEstimate>& p, const MeasuredData& d) const override {
+    if (auto why = Mechanism::unidentified(p, d); !why.empty()) return why;
+    const double n_c = critical_speed_rpm(p.back().estimate);
+    if (!(n_c > d.speed_rpm.minCoeff() && n_c < d.speed_rpm.maxCoeff()))
+      return "the critical speed " + fmt(n_c) + " r/min lies outside the measured range " + fmt(d.speed_rpm.minCoeff()) + "-" +
+             fmt(d.speed_rpm.maxCoeff()) + " r/min";
+    return {};
+  }
+  double critical_speed_rpm(double fr_c) const {
+    return 60.0 / (2 * std::numbers::pi) * std::sqrt(std::max(0.0, fr_c) * s_.gravity_m_s2 / s_.flight_radius_m);
   }
   std::string reading(const std::vector<ParameterEstimate>& p, const MeasuredData& d, const Eigen::VectorXd&) const override {
     const auto& k = p[p.size() - 2];

@@ -1,6 +1,7 @@
 // `auger discrepancy DATA.csv --baseline-column NAME | --model CARD`: where the simulation cannot be trusted, and why.
-// Fits the baseline with the allowed freedom, diagnoses the residuals, fits the mechanism library, selects one only
-// when the evidence clears the threshold, and writes a report directory (summary.md, CSV/JSON tables, PNG charts).
+// Fits the baseline with the allowed freedom, checks its residuals, fits the mechanism library, gives one of four
+// verdicts (none, explained, ambiguous, unexplained: docs/discrepancy.md) and writes a report directory (summary.md,
+// CSV/JSON tables, PNG charts).
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -108,6 +109,40 @@ Json diagnostics_json(const calib::Diagnostics& d) {
           {"patterns", d.patterns}};
 }
 
+Json checks_json(const calib::ResidualChecks& c) {
+  Json list = Json::array();
+  for (const auto& k : c.checks)
+    list.push_back({{"name", k.name}, {"available", k.available}, {"statistic", json_number(k.statistic)},
+                    {"p", json_number(k.p_value)}, {"passed", k.passed}, {"note", k.note}});
+  return {{"all_pass", c.all_pass},       {"ar1_modelled", c.ar1_modelled}, {"ar1_rho", json_number(c.ar1_rho)},
+          {"family_alpha", json_number(c.family_alpha)}, {"per_check_alpha", json_number(c.per_check_alpha)},
+          {"checks", list}};
+}
+
+Json gp_json(const calib::GpDiscrepancy& g) {
+  Json levels = Json::array();
+  for (const auto& l : g.levels)
+    levels.push_back({{"rpm", json_number(l.speed_rpm)}, {"baseline_kg_s", json_number(l.baseline_kg_s)},
+                      {"correction_kg_s", json_number(l.correction_kg_s)}, {"corrected_kg_s", json_number(l.corrected_kg_s)},
+                      {"ci95_low", json_number(l.ci95_low)}, {"ci95_high", json_number(l.ci95_high)},
+                      {"prediction95_low", json_number(l.prediction95_low)}, {"prediction95_high", json_number(l.prediction95_high)}});
+  const auto& h = g.hyper;
+  return {{"available", g.available},
+          {"note", g.note},
+          {"hyperparameters", {{"constant_sd_kg_s", json_number(h.constant_sd_kg_s)}, {"speed_sd_kg_s", json_number(h.speed_sd_kg_s)},
+                               {"speed_length_rpm", json_number(h.speed_length_rpm)}, {"uses_time", h.uses_time},
+                               {"time_sd_kg_s", json_number(h.time_sd_kg_s)}, {"time_length_s", json_number(h.time_length_s)},
+                               {"noise_sd_kg_s", json_number(h.noise_sd_kg_s)}}},
+          {"log_marginal_likelihood", json_number(g.log_marginal_likelihood)},
+          {"largest_correction_kg_s", json_number(g.largest_correction_kg_s)},
+          {"largest_correction_at_rpm", json_number(g.largest_correction_at_rpm)},
+          {"time_part_range_kg_s", json_number(g.time_part_range_kg_s)},
+          {"loo_rmse", json_number(g.loo_rmse)},
+          {"baseline_loo_rmse", json_number(g.baseline_loo_rmse)},
+          {"loo_gain_percent", json_number(g.loo_gain_percent)},
+          {"levels", levels}};
+}
+
 Json report_json(const calib::DiscrepancyReport& r, const std::vector<std::string>& notes, const calib::EmbeddedMechanismFit* embedded) {
   // Keys of issue 7: selected, candidates [{effect, parameters, rmse, loo_rmse, aicc, delta_aicc, p_value}], base and
   // extended {rmse, loo_rmse}, gain {loo_rmse_reduction_percent}, diagnostics; flows and RMSEs in kg/s.
@@ -128,6 +163,9 @@ Json report_json(const calib::DiscrepancyReport& r, const std::vector<std::strin
                      {"converged", c.converged},
                      {"implausible", c.implausible},
                      {"passes_threshold", c.passes_threshold},
+                     {"unidentified", c.unidentified},
+                     {"explains", c.explains},
+                     {"checks", c.applicable ? checks_json(c.checks) : Json(nullptr)},
                      {"selected", c.chosen},
                      {"reading", c.reading},
                      {"explanation", c.explanation}});
@@ -140,7 +178,13 @@ Json report_json(const calib::DiscrepancyReport& r, const std::vector<std::strin
          {"replicates", r.replicates},
          {"loo_scheme", r.loo_scheme},
          {"threshold", r.threshold},
-         {"selected", ch.name},
+         {"verdict", calib::to_string(r.verdict)},
+         {"selected", r.verdict == calib::Verdict::explained ? Json(ch.name) : Json(nullptr)},
+         {"ambiguous_with", r.ambiguous_with},
+         {"separating_measurement", r.verdict == calib::Verdict::ambiguous ? Json(r.separating_measurement) : Json(nullptr)},
+         {"what_is_wrong", r.verdict == calib::Verdict::unexplained ? Json(r.what_is_wrong) : Json(nullptr)},
+         {"nonparametric", r.verdict == calib::Verdict::unexplained ? gp_json(r.gp) : Json(nullptr)},
+         {"baseline_checks", checks_json(r.baseline.checks)},
          {"candidates", cands},
          {"base", {{"rmse", json_number(r.baseline.rmse)}, {"loo_rmse", json_number(r.baseline.loo_rmse)},
                    {"bias", json_number(r.baseline.bias)}, {"parameters", estimates_json(r.baseline.parameters)}}},
@@ -187,7 +231,25 @@ std::string markdown(const calib::DiscrepancyReport& r, const calib::MeasuredDat
   m << "\n";
   for (const auto& c : r.candidates)
     if (c.applicable && c.name != "none") m << "- **" << c.name << "** — " << c.explanation << ". Fit: " << c.reading << ".\n";
-  m << "\n## Chosen: " << ch.name << "\n\n";
+  m << "\n## Verdict: " << calib::to_string(r.verdict);
+  if (r.verdict == calib::Verdict::explained) m << " by " << ch.name;
+  if (r.verdict == calib::Verdict::ambiguous) {
+    m << " between";
+    for (std::size_t i = 0; i < r.ambiguous_with.size(); ++i) m << (i ? ", " : " ") << r.ambiguous_with[i];
+  }
+  m << "\n\n";
+  if (r.verdict == calib::Verdict::ambiguous) m << "To separate them: " << r.separating_measurement << ".\n\n";
+  if (r.verdict == calib::Verdict::unexplained) {
+    m << "What is wrong: " << r.what_is_wrong << ".\n\n";
+    if (r.gp.available) {
+      m << "Non-parametric discrepancy (" << r.gp.note << "): " << r.loo_scheme << " RMSE " << fmt(r.gp.baseline_loo_rmse) << " -> "
+        << fmt(r.gp.loo_rmse) << " kg/s.\n\n| rpm | baseline (kg/s) | corrected (kg/s) | 95 % CI | 95 % for a new run |\n|---:|---:|---:|---|---|\n";
+      for (const auto& l : r.gp.levels)
+        m << "| " << fmt(l.speed_rpm) << " | " << fmt(l.baseline_kg_s) << " | " << fmt(l.corrected_kg_s) << " | " << fmt(l.ci95_low)
+          << " to " << fmt(l.ci95_high) << " | " << fmt(l.prediction95_low) << " to " << fmt(l.prediction95_high) << " |\n";
+      m << "\n";
+    }
+  }
   if (!ch.parameters.empty()) {
     m << "| parameter | estimate | std. error | 95 % CI |\n|---|---:|---:|---|\n";
     for (const auto& p : ch.parameters)
@@ -400,7 +462,7 @@ void run(const DiscrepancyCliOptions& o) {
   std::optional<calib::EmbeddedMechanismFit> embedded;
   if (card) {
     embedded = calib::fit_mechanism_in_reduced_model(data, card->parameters, rep.chosen_candidate(), opt.freedom);
-    if (rep.chosen_candidate().name == "none") embedded.reset();
+    if (rep.verdict != calib::Verdict::explained) embedded.reset();
   }
   const Json j = report_json(rep, notes, embedded ? &*embedded : nullptr);
   if (!o.out.empty()) {
@@ -549,8 +611,9 @@ const CommandRegistrar reg(50, [](CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "discrepancy",
       "Where can the simulation not be trusted, and why: baseline error, residual diagnostics, physical mechanisms "
-      "(clearance back-flow, intake saturation, centrifugal roll-off, bulk-density drift, moisture) selected by F test, "
-      "AICc and leave-one-speed-out error");
+      "(clearance back-flow, intake saturation, centrifugal roll-off, bulk-density drift, moisture); verdict none, "
+      "explained, ambiguous (with the measurement that separates the tied) or unexplained (with a Gaussian-process "
+      "correction)");
   cmd->add_option("data", o->data,
                   "measured CSV: rpm, mass_flow_kg_s (replicate rows allowed); optional time_s, hopper_level_m, fill, "
                   "torque_Nm, moisture_percent, std_kg_s; other numeric columns are covariates")

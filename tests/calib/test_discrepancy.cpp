@@ -1,5 +1,6 @@
-// Discrepancy analysis: planted mechanisms must be found (selected, parameter inside the reported 95 % CI, LOO gain),
-// no planted effect must give `none`, and bad input must give clear InputErrors.
+// Discrepancy analysis: the library's own formulas planted must be `explained` by them (parameter inside the reported
+// 95 % CI, LOO gain), no planted effect must give the verdict `none`, and bad input must give clear InputErrors.
+// Effects the library was not written from: test_discrepancy_verdicts.cpp.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,8 +24,10 @@ const ParameterEstimate& param(const CandidateResult& c, const std::string& name
 }
 bool covers(const ParameterEstimate& p, double truth) { return p.ci_low <= truth && truth <= p.ci_high; }
 
-// Five seeds per mechanism. Selection must be right for every seed; a 95 % interval may miss the truth now and then,
-// so we require it to cover in at least 4 of 5 seeds (probability 0.977 for exact 95 % intervals).
+// Five seeds per mechanism. The verdict rules reject a fit (the right one included) when one of its residual checks
+// fails, which by design happens for about 3 % of data sets (the checks' family level): `explained` by the planted
+// mechanism is required for at least 4 of 5 seeds (a correct rule fails this with probability < 1 %). A 95 %
+// interval may miss the truth now and then, so it must cover in all but one of the explained seeds.
 constexpr int kSeeds = 5;
 
 struct Recovery {
@@ -40,13 +43,13 @@ Recovery run_planted(const Planted& planted, const std::string& parameter, doubl
     o.freedom = freedom;
     const auto rep = analyse_discrepancy(data, o);
     const auto& ch = rep.chosen_candidate();
-    EXPECT_EQ(ch.name, planted.mechanism) << "seed " << seed << ": " << rep.summary.back();
-    if (ch.name != planted.mechanism) {
-      for (const auto& c : rep.candidates)
-        std::cout << "  " << c.name << " applicable " << c.applicable << " converged " << c.converged << " F p "
-                  << c.f_test.p_value << " dAICc " << c.delta_aicc << " LOO " << c.loo_rmse << " " << c.reading << "\n";
+    if (rep.verdict != Verdict::explained || ch.name != planted.mechanism) {
+      std::cout << "seed " << seed << ":";
+      for (const auto& line : rep.summary) std::cout << "\n  " << line;
+      std::cout << "\n";
       continue;
     }
+    EXPECT_EQ(rep.selected, ch.name);
     ++r.selected;
     // The LOO gain is the point of the extension: at least a third off the leave-one-speed-out RMSE.
     EXPECT_LT(ch.loo_rmse, 0.67 * rep.baseline.loo_rmse) << "seed " << seed;
@@ -67,8 +70,8 @@ TEST(Discrepancy, FindsPlantedClearanceBackflow) {
   Planted p;
   p.mechanism = "clearance_backflow";
   const auto r = run_planted(p, "leak_kg_s", p.leak_kg_s);
-  EXPECT_EQ(r.selected, kSeeds);
-  EXPECT_GE(r.covered, kSeeds - 1);
+  EXPECT_GE(r.selected, kSeeds - 1);
+  EXPECT_GE(r.covered, r.selected - 1);
 }
 
 TEST(Discrepancy, FindsPlantedClearanceBackflowUnderScaleFreedom) {
@@ -76,48 +79,48 @@ TEST(Discrepancy, FindsPlantedClearanceBackflowUnderScaleFreedom) {
   p.mechanism = "clearance_backflow";
   p.leak_kg_s = 0.05;
   const auto r = run_planted(p, "leak_kg_s", p.leak_kg_s, {}, 0, BaselineFreedom::scale);
-  EXPECT_EQ(r.selected, kSeeds);
-  EXPECT_GE(r.covered, kSeeds - 1);
+  EXPECT_GE(r.selected, kSeeds - 1);
+  EXPECT_GE(r.covered, r.selected - 1);
 }
 
 TEST(Discrepancy, FindsPlantedIntakeSaturation) {
   Planted p;
   p.mechanism = "intake_saturation";
   const auto r = run_planted(p, "inverse_capacity_s_per_kg", 1.0 / p.max_flow_kg_s);
-  EXPECT_EQ(r.selected, kSeeds);
-  EXPECT_GE(r.covered, kSeeds - 1);
+  EXPECT_GE(r.selected, kSeeds - 1);
+  EXPECT_GE(r.covered, r.selected - 1);
 }
 
 TEST(Discrepancy, FindsPlantedCentrifugalRolloff) {
   Planted p;
   p.mechanism = "centrifugal_rolloff";
   const auto r = run_planted(p, "rolloff_slope", p.rolloff_slope, "critical_froude", p.critical_froude);
-  EXPECT_EQ(r.selected, kSeeds);
-  EXPECT_GE(r.covered, kSeeds - 1);
-  EXPECT_GE(r.covered_second, kSeeds - 1);
+  EXPECT_GE(r.selected, kSeeds - 1);
+  EXPECT_GE(r.covered, r.selected - 1);
+  EXPECT_GE(r.covered_second, r.selected - 1);
 }
 
 TEST(Discrepancy, FindsPlantedBulkDensityDrift) {
   Planted p;
   p.mechanism = "bulk_density_drift";
   const auto r = run_planted(p, "coefficient_per_hopper_level_m", p.drift_per_m);
-  EXPECT_EQ(r.selected, kSeeds);
-  EXPECT_GE(r.covered, kSeeds - 1);
+  EXPECT_GE(r.selected, kSeeds - 1);
+  EXPECT_GE(r.covered, r.selected - 1);
 }
 
-// No planted effect: `none` must be chosen. Over seeds 1..50 (fixed, so the test is deterministic) we observe 0 false
-// positives; a scan of seeds 5001..5050 gave 3/50 (freedom none) and 2/50 (freedom scale), about 3 % overall, as
-// expected for p < 0.01 per candidate over four candidates (docs/discrepancy.md). The bound 3/50 allows that rate
-// without letting a broken selection pass (lowest AICc with no threshold at all: 17/50 and 11/50 in that scan).
+// No planted effect: the verdict must be `none`. The residual checks hold a family level of 5 % (Bonferroni), so the
+// bound 3/50 (6 %) allows that rate without letting a broken rule pass (lowest AICc with no threshold at all chose a
+// mechanism for 17/50 in the scan of docs/discrepancy.md).
 TEST(Discrepancy, NoPlantedEffectChoosesNoneOverFiftySeeds) {
   Planted p;
   int false_positives = 0;
   std::string which;
   for (int seed = 1; seed <= 50; ++seed) {
     const auto rep = analyse_discrepancy(synthetic_data(p, static_cast<unsigned long long>(seed)));
-    if (rep.chosen_candidate().name != "none") {
+    if (rep.verdict != Verdict::none) {
       ++false_positives;
-      which += " seed " + std::to_string(seed) + ": " + rep.chosen_candidate().name;
+      which += " seed " + std::to_string(seed) + ": " + to_string(rep.verdict) + " " + rep.selected + " (" +
+               rep.baseline.checks.failed_text() + ")";
     }
   }
   std::cout << "false positives over 50 seeds: " << false_positives << which << "\n";

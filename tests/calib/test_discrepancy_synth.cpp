@@ -224,6 +224,7 @@ TEST(DiscrepancyStudyHook, JudgesTheReducedModelOnHeldOutDemRuns) {
     }
     const auto j = judge_reduced_against_truth(card, runs);
     EXPECT_EQ(j.selected, effect);
+    EXPECT_EQ(j.verdict, effect == "none" ? "none" : "explained");
     EXPECT_EQ(j.report.loo_scheme, "leave one row out");
     if (effect == "none") {
       EXPECT_FALSE(j.embedded.available);

@@ -67,7 +67,12 @@ TEST(DiscrepancyCli, FindsAPlantedLeakAndReportsJson) {
   EXPECT_TRUE(j["diagnostics"].contains("after"));
   EXPECT_EQ(j["n"], 27);
   EXPECT_EQ(j["speed_levels"], 9);
+  EXPECT_EQ(j["verdict"], "explained");
   EXPECT_EQ(j["selected"], "clearance_backflow");
+  EXPECT_TRUE(j["ambiguous_with"].empty());
+  EXPECT_TRUE(j["nonparametric"].is_null());
+  EXPECT_TRUE(j["baseline_checks"].contains("checks"));
+  EXPECT_FALSE(j["baseline_checks"]["all_pass"].get<bool>());
   ASSERT_EQ(j["candidates"].size(), 6u);
   for (const auto& c : j["candidates"]) {
     for (const char* k : {"effect", "parameters", "rmse", "loo_rmse", "aicc", "delta_aicc", "p_value"}) EXPECT_TRUE(c.contains(k)) << k;
@@ -98,7 +103,7 @@ TEST(DiscrepancyCli, WritesTheReportDirectory) {
   }
   const auto md = slurp(d / "rep" / "summary.md");
   EXPECT_NE(md.find("the fitted leak is"), std::string::npos);
-  EXPECT_NE(md.find("Chosen: clearance_backflow"), std::string::npos);
+  EXPECT_NE(md.find("## Verdict: explained by clearance_backflow"), std::string::npos);
   const auto res = slurp(d / "rep" / "residuals.csv");
   EXPECT_NE(res.find("residual_before_kg_s"), std::string::npos);
 }
@@ -163,7 +168,7 @@ TEST(DiscrepancyCli, ModelModeBuildsTheChosenMechanismIntoTheModel) {
   const auto r = run_auger("discrepancy " + csv.string() + " --model " + card + " --format json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = auger::io::Json::parse(r.out);
-  ASSERT_NE(j["selected"], "none");
+  ASSERT_EQ(j["verdict"], "explained") << r.out;
   ASSERT_TRUE(j.contains("model_embedded"));
   EXPECT_EQ(j["selected"], "centrifugal_rolloff");
   EXPECT_TRUE(j["model_embedded"]["available"].get<bool>());
@@ -218,6 +223,7 @@ TEST(DiscrepancySynthCli, WritesDataAndTruthThatTheAnalysisRecovers) {
   const auto a = run_auger("discrepancy " + csv.string() + " --baseline-column baseline_kg_s --format json");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const auto j = auger::io::Json::parse(a.out);
+  EXPECT_EQ(j["verdict"], "explained");
   EXPECT_EQ(j["selected"], "clearance_backflow");
   for (const auto& c : j["candidates"])
     if (c["effect"] == "clearance_backflow") {

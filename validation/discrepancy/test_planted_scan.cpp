@@ -31,7 +31,8 @@ Scan scan(const test::Planted& p, BaselineFreedom freedom, const std::string& pa
     o.freedom = freedom;
     const auto r = analyse_discrepancy(test::synthetic_data(p, static_cast<unsigned long long>(seed)), o);
     const auto& c = r.chosen_candidate();
-    if (c.name != p.mechanism) continue;
+    // Nothing planted: right when the verdict is none; planted: when explained by the planted mechanism.
+    if (p.mechanism == "none" ? r.verdict != Verdict::none : (r.verdict != Verdict::explained || c.name != p.mechanism)) continue;
     ++s.selected;
     gains.push_back(100 * (1 - c.loo_rmse / r.baseline.loo_rmse));
     for (const auto& e : c.parameters) {
@@ -76,7 +77,7 @@ TEST(DiscrepancyScan, PlantedMechanismsAreFound) {
 TEST(DiscrepancyScan, FalsePositiveRateWithNothingPlanted) {
   for (auto freedom : {BaselineFreedom::none, BaselineFreedom::scale}) {
     const auto s = scan(test::Planted{}, freedom, "", 0);
-    std::cout << "freedom " << to_string(freedom) << ": none chosen for " << s.selected << "/50\n";
+    std::cout << "freedom " << to_string(freedom) << ": verdict none for " << s.selected << "/50\n";
     EXPECT_GE(s.selected, 45);
   }
 }

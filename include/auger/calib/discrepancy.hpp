@@ -3,19 +3,28 @@
 // 1. fit the baseline with the allowed freedom and report its error (RMSE, leave-one-speed-out RMSE, bias);
 // 2. diagnose the residuals (trend with speed and covariates, runs test, Durbin–Watson, lack of fit,
 //    Breusch–Pagan and Levene) and say in words which pattern is present;
-// 3.-4. fit every applicable mechanism of the library (mechanisms.hpp) and select one only when the evidence clears
-//    the stated threshold (nested F test p < alpha AND delta AICc > min_delta_aicc AND LOO RMSE lower AND parameters
-//    of physical sign), else `none`;
+// 3.-4. check the baseline (discrepancy_checks.hpp: bias, lack of fit, runs, trends; GLS under AR(1) with time_s) and
+//    give one of four verdicts: `none` (the baseline passes every check), `explained` (one mechanism of the library
+//    clears the threshold, passes the checks itself and has its parameters identified inside the data), `ambiguous`
+//    (two or more do so within delta AICc < 2: named, with the measurement that would separate them) or
+//    `unexplained` (no mechanism passes: what is wrong, and a Gaussian-process discrepancy, discrepancy_gp.hpp);
 // 5. measure the gain (LOO RMSE before/after, parameter CIs, physical reading).
 #include <Eigen/Dense>
 #include <string>
 #include <vector>
 
+#include "auger/calib/discrepancy_checks.hpp"
 #include "auger/calib/discrepancy_data.hpp"
+#include "auger/calib/discrepancy_gp.hpp"
 #include "auger/calib/discrepancy_statistics.hpp"
 #include "auger/calib/mechanisms.hpp"
 
 namespace auger::calib {
+
+/// The outcome of the analysis (docs/discrepancy.md, "Verdicts").
+enum class Verdict { none, explained, ambiguous, unexplained };
+/// "none", "explained", "ambiguous", "unexplained".
+std::string to_string(Verdict verdict);
 
 struct DiscrepancyOptions {
   BaselineFreedom freedom = BaselineFreedom::none;
@@ -27,6 +36,11 @@ struct DiscrepancyOptions {
   /// vetoed 12 of 178 strong roll-offs, whose refit without the top speed level cannot place the critical speed
   /// and extrapolates badly. The LOO RMSE is always computed and reported as the gain, with a warning when it rises.
   bool require_loo_gain = false;
+  /// Family-wise level of the residual checks (Bonferroni over the available checks) that reject a fit. 0.03 was
+  /// fixed on the tuning seeds of docs/discrepancy.md ("Verdict rates") before the acceptance scan.
+  double check_family_alpha = 0.03;
+  /// Mechanisms that explain the data within this AICc of the best are tied: the verdict is `ambiguous`.
+  double ambiguity_delta_aicc = 2.0;
   /// Significance level for the diagnostics' words ("residuals grow with speed" etc.).
   double diagnostic_alpha = 0.01;
   /// Mechanisms to try (names from standard_mechanism_names()); empty: all.
@@ -50,6 +64,10 @@ struct CandidateResult {
   bool passes_threshold = false, chosen = false;
   bool converged = true;
   std::string implausible;                    ///< why the fitted parameters are unphysical (never chosen then)
+  std::string unidentified;                   ///< why the parameters are not identified inside the data
+  ResidualChecks checks;                      ///< the residual checks of this fit
+  bool explains = false;  ///< passes_threshold AND checks.all_pass AND identified: a candidate for `explained`
+  Eigen::VectorXd fitted_x;                   ///< freedom then mechanism parameters
   std::string reading;                        ///< physical reading of the parameters
   Eigen::VectorXd predicted;                  ///< per row
   Eigen::VectorXd loo_predicted;              ///< per row, from the fit without the row's speed level
@@ -83,7 +101,13 @@ struct DiscrepancyReport {
   std::vector<int> speed_group;  ///< level id per row
   CandidateResult baseline;      ///< the `none` fit
   std::vector<CandidateResult> candidates;  ///< every mechanism including `none` (index 0)
-  std::size_t chosen = 0;        ///< index into candidates
+  std::size_t chosen = 0;        ///< index into candidates: the explaining mechanism, else 0 (`none`)
+  Verdict verdict = Verdict::none;
+  std::string selected;          ///< the mechanism when the verdict is `explained`, else empty
+  std::vector<std::string> ambiguous_with;  ///< the tied mechanisms when `ambiguous` (best first)
+  std::string separating_measurement;       ///< when `ambiguous`: what to measure to tell them apart
+  std::string what_is_wrong;                ///< when `unexplained`: size and where in speed / time
+  GpDiscrepancy gp;                         ///< when `unexplained`: the non-parametric discrepancy
   Diagnostics before, after;
   std::string threshold;         ///< the selection rule in words
   std::vector<std::string> summary;  ///< the findings in sentences

@@ -43,7 +43,9 @@ EmbeddedMechanismFit fit_mechanism_in_reduced_model(const MeasuredData& data, co
 /// The reduced model judged against DEM runs it was not calibrated on (`auger study`): the DEM is the measurement.
 struct ReducedModelJudgement {
   DiscrepancyReport report;             ///< the analysis with the card's steady state as the baseline
-  std::string selected;                 ///< the chosen mechanism, or "none"
+  std::string verdict;                  ///< none | explained | ambiguous | unexplained
+  /// The explaining mechanism when explained; otherwise the verdict word (none, ambiguous: a+b, unexplained).
+  std::string selected;
   double base_rmse = 0, base_loo_rmse = 0;          ///< the card alone on the held-out runs, kg/s
   double extended_rmse = 0, extended_loo_rmse = 0;  ///< with the selected mechanism (output level), kg/s
   double loo_rmse_reduction_percent = 0;            ///< 100 (1 - extended / base) of the LOO RMSE

@@ -62,6 +62,10 @@ class Mechanism {
   /// Empty when the fitted parameters are physically meaningful (e.g. a leak must be positive: a negative one is an
   /// excess flow, not a back-flow); otherwise why not. A mechanism with implausible parameters is never chosen.
   virtual std::string implausible(const std::vector<ParameterEstimate>& estimates) const;
+  /// Empty when the mechanism's parameters are identified inside the data: every mechanism parameter's 95 % interval
+  /// excludes zero (and, for a roll-off, the critical speed lies inside the measured speed range); otherwise why not.
+  /// An unidentified mechanism never gets the verdict `explained`.
+  virtual std::string unidentified(const std::vector<ParameterEstimate>& estimates, const MeasuredData& data) const;
   /// The physical reading of fitted parameters, in words with numbers (e.g. "the fitted leak is 0.031 ± 0.004 kg/s,
   /// 3.9 % of the flow at 100 r/min"). `data` is the full data set, `q` its adjusted baseline.
   virtual std::string reading(const std::vector<ParameterEstimate>& estimates, const MeasuredData& data,
