@@ -10,6 +10,7 @@
 
 #include "auger/calib/discrepancy_verdict.hpp"
 #include "auger/core/error.hpp"
+#include "auger/core/text.hpp"
 #include "auger/core/math.hpp"
 #include "auger/stats/distributions.hpp"
 #include "auger/stats/nonlinear_least_squares.hpp"
@@ -18,13 +19,8 @@ namespace auger::calib {
 
 namespace {
 
-std::string fmt(double v, int significant = 3) {
-  std::ostringstream s;
-  s.precision(significant);
-  s << v;
-  return s.str();
-}
-std::string fmt_p(double p) { return p < 1e-4 ? "< 0.0001" : fmt(p, 2); }
+std::string fmt(double v, int significant = 3) { return format_significant(v, significant); }
+std::string fmt_p(double p) { return format_p_value(p); }
 
 bool has_scale(BaselineFreedom f) { return f == BaselineFreedom::scale || f == BaselineFreedom::scale_and_offset; }
 bool has_offset(BaselineFreedom f) { return f == BaselineFreedom::offset || f == BaselineFreedom::scale_and_offset; }

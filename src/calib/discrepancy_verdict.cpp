@@ -6,6 +6,8 @@
 #include <set>
 #include <sstream>
 
+#include "auger/core/text.hpp"
+
 namespace auger::calib {
 
 std::string to_string(Verdict verdict) {
@@ -24,13 +26,8 @@ std::string to_string(Verdict verdict) {
 
 namespace {
 
-std::string fmt(double v, int significant = 3) {
-  std::ostringstream s;
-  s.precision(significant);
-  s << v;
-  return s.str();
-}
-std::string fmt_p(double p) { return p < 1e-4 ? "< 0.0001" : fmt(p, 2); }
+std::string fmt(double v, int significant = 3) { return format_significant(v, significant); }
+std::string fmt_p(double p) { return format_p_value(p); }
 
 const Mechanism* mechanism_named(const std::vector<std::unique_ptr<Mechanism>>& library, const std::string& name) {
   for (const auto& m : library)

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "auger/core/error.hpp"
+#include "auger/core/text.hpp"
 #include "auger/core/math.hpp"
 
 namespace auger::calib {
@@ -54,12 +55,7 @@ std::string Mechanism::unidentified(const std::vector<ParameterEstimate>& estima
 
 namespace {
 
-std::string fmt(double v, int significant = 3) {
-  std::ostringstream s;
-  s.precision(significant);
-  s << v;
-  return s.str();
-}
+std::string fmt(double v, int significant = 3) { return format_significant(v, significant); }
 std::string pm(const ParameterEstimate& p) {
   return fmt(p.estimate) + " ± " + fmt(0.5 * (p.ci_high - p.ci_low), 2) + (p.unit.empty() || p.unit == "1" ? "" : " " + p.unit);
 }

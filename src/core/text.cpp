@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <sstream>
 
 namespace auger {
 
@@ -35,5 +36,14 @@ bool parse_finite_double(std::string_view text, double& value) {
   value = v;
   return true;
 }
+
+std::string format_significant(double value, int significant) {
+  std::ostringstream s;
+  s.precision(significant);
+  s << value;
+  return s.str();
+}
+
+std::string format_p_value(double p) { return p < 1e-4 ? "< 0.0001" : format_significant(p, 2); }
 
 }  // namespace auger

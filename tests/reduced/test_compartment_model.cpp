@@ -10,6 +10,7 @@
 #include "auger/reduced/compartment_model.hpp"
 #include "auger/reduced/simulation.hpp"
 #include "auger/reduced/steady_state.hpp"
+#include "erlang_cdf.hpp"
 
 namespace {
 
@@ -166,15 +167,7 @@ TEST(CompartmentModel, MassIsConservedToRoundOff) {
   EXPECT_GT(tr.discharged_kg.back(), 1.0);  // something was actually conveyed
 }
 
-// Regularised lower incomplete gamma P(k, x) for integer k: the Erlang CDF 1 - e^-x sum_{j<k} x^j / j!.
-double erlang_cdf(int k, double x) {
-  double term = 1, sum = 1;
-  for (int j = 1; j < k; ++j) {
-    term *= x / j;
-    sum += term;
-  }
-  return 1 - std::exp(-x) * sum;
-}
+using auger::test::erlang_cdf;
 
 TEST(CompartmentModel, StartUpOfConveyingSectionIsTanksInSeries) {
   // Linear model without back-flow: with the feed cells at their steady holdup and the conveying section empty, the

@@ -9,6 +9,7 @@
 #include "auger/core/units.hpp"
 #include "auger/reduced/steady_state.hpp"
 #include "auger/reduced/transient_metrics.hpp"
+#include "erlang_cdf.hpp"
 
 namespace {
 
@@ -88,15 +89,7 @@ TEST(TransientTimeScales, SpeedStepSettlesAsTheFirstOrderClosedForm) {
   std::printf("speed step: settling %.5f s (theory %.5f)\n", scales[1].settling_time_s, expected);
 }
 
-// Erlang CDF P(k, x) = 1 - e^-x sum_{j<k} x^j / j! (regularised lower incomplete gamma, integer k).
-double erlang_cdf(int k, double x) {
-  double term = 1, sum = 1;
-  for (int j = 1; j < k; ++j) {
-    term *= x / j;
-    sum += term;
-  }
-  return 1 - std::exp(-x) * sum;
-}
+using auger::test::erlang_cdf;
 
 TEST(TransientTimeScales, TanksInSeriesHalfTimeIsTheErlangMedianAndNotBeforeHalfThePlugTransit) {
   // Conveying section of N_c = k (L - L_f)/p tanks; every feed cell takes its intake directly from the hopper and
