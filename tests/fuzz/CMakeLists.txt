@@ -39,8 +39,13 @@ endfunction()
 
 auger_add_fuzzer(fuzz_csv)
 auger_add_fuzzer(fuzz_card)
-auger_add_fuzzer(fuzz_study_card SOURCES ${_src}/pipeline/study_card.cpp)
-target_compile_definitions(fuzz_study_card PRIVATE AUGER_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+# The card loaders find the built-in cards through pipeline::models_dir() (models_dir.cpp, defined as for the
+# pipeline library: the source tree's models/ for executables of this build tree).
+set(_models_dir_definitions AUGER_INSTALLED_MODELS_RELATIVE="../share/auger/models"
+    AUGER_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}" AUGER_SOURCE_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+auger_add_fuzzer(fuzz_study_card SOURCES ${_src}/pipeline/study_card.cpp ${_src}/pipeline/models_dir.cpp)
+target_compile_definitions(fuzz_study_card PRIVATE AUGER_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+                           ${_models_dir_definitions})
 auger_add_fuzzer(fuzz_model_card SOURCES ${_src}/calib/model_card.cpp ${_src}/reduced/compartment_model.cpp
                  ${_src}/reduced/ode.cpp)
 auger_add_fuzzer(fuzz_discrepancy_data SOURCES ${_src}/calib/discrepancy_data.cpp)
@@ -49,7 +54,8 @@ auger_add_fuzzer(fuzz_discrepancy_data SOURCES ${_src}/calib/discrepancy_data.cp
 # the readers; shared by fuzz_checkpoint and fuzz_dem_case.
 add_library(auger_fuzz_dem STATIC
   ${_src}/dem/checkpoint.cpp ${_src}/dem/simulation.cpp ${_src}/dem/pair_batch.cpp ${_src}/dem/neighbor_list.cpp
-  ${_src}/dem/contact_model.cpp ${_src}/dem/contact_laws.cpp ${_src}/dem/particles.cpp ${_src}/dem/walls.cpp)
+  ${_src}/dem/contact_model.cpp ${_src}/dem/contact_laws.cpp ${_src}/dem/contact/registry.cpp
+  ${_src}/dem/particles.cpp ${_src}/dem/walls.cpp)
 target_compile_options(auger_fuzz_dem PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(auger_fuzz_dem PUBLIC auger_fuzz_readers OpenMP::OpenMP_CXX)
 
@@ -65,8 +71,9 @@ function(auger_add_gc_fuzzer name)
   target_compile_options(${name} PRIVATE -ffunction-sections -fdata-sections)
   target_link_options(${name} PRIVATE -fuse-ld=lld -Wl,--gc-sections)
 endfunction()
-auger_add_gc_fuzzer(fuzz_campaign_card SOURCES ${_src}/pipeline/campaign_card.cpp)
-target_compile_definitions(fuzz_campaign_card PRIVATE AUGER_MODELS_DIR="${PROJECT_SOURCE_DIR}/models")
+auger_add_gc_fuzzer(fuzz_campaign_card SOURCES ${_src}/pipeline/campaign_card.cpp ${_src}/pipeline/models_dir.cpp)
+target_compile_definitions(fuzz_campaign_card PRIVATE AUGER_MODELS_DIR="${PROJECT_SOURCE_DIR}/models"
+                           ${_models_dir_definitions})
 auger_add_gc_fuzzer(fuzz_dem_case SOURCES ${_src}/pipeline/dem_case.cpp ${_src}/dem/conveyor.cpp
                     ${_src}/dem/conveyor_walls.cpp ${_src}/dem/conveyor_sensors.cpp ${_src}/dem/conveyor_statistics.cpp
                     ${_src}/dem/sensors.cpp ${_src}/dem/insertion.cpp ${_src}/dem/helicoid.cpp ${_src}/dem/run_record.cpp
