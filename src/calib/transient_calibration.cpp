@@ -407,6 +407,7 @@ CardTransientFit refit_card_dynamics(const ReducedModelCard& card, const std::ve
                        "refit on runs of one contact point (the contact terms are fitted on the periodic slice)");
   const reduced::ReducedModelParameters start = resolve_card_parameters(card, runs.front().contact_settings);
   std::vector<TransientObservation> observations;
+  observations.reserve(runs.size());
   for (const auto& r : runs) observations.push_back(r.observation);
   CardTransientFit out;
   out.fit = fit_transient(start, names, observations);
