@@ -183,16 +183,12 @@ DemTransientRun read_dem_transient_run(const std::filesystem::path& run_dir,
   return run;
 }
 
-PitchFillComparison compare_pitch_fill(const reduced::ReducedModelParameters& parameters, const DemTransientRun& run) {
-  const TransientObservation& o = run.observation;
-  check_observation(o);
-  reduced::SimulationOptions options;
-  options.end_time_s = o.window_end_s.empty() ? static_cast<double>(o.mass_flow_kg_s.size()) * o.window_s
-                                              : o.window_end_s.back();
-  options.output_interval_s = options.end_time_s;
-  const reduced::Trajectory tr = reduced::simulate(parameters, o.schedule, options);
-  const reduced::CompartmentModel model(parameters, o.schedule);
-  const Eigen::VectorXd& y = tr.states.back();
+PitchFillComparison compare_pitch_fill(const reduced::ReducedModelParameters& parameters, const DemTransientRun& run,
+                                       const TransientPrediction& prediction) {
+  const reduced::CompartmentModel model(parameters, run.observation.schedule);
+  if (prediction.final_state.size() != model.size())
+    throw ModelError("compare_pitch_fill: the prediction was not made with these parameters");
+  const Eigen::VectorXd& y = prediction.final_state;
   const double pitch_mass = parameters.bulk_density_kg_m3 * parameters.geometry.flight_area_m2() * parameters.geometry.pitch_m;
   const int k = parameters.cells_per_pitch;
   const auto pitches = static_cast<std::size_t>(model.cell_count() / k);
@@ -239,6 +235,7 @@ TransientPrediction predict_transient(const reduced::ReducedModelParameters& par
     previous = discharged;
     previous_end = end;
   }
+  p.final_state = tr.states.back();
   return p;
 }
 

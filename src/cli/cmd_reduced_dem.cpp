@@ -3,6 +3,7 @@
 #include <cmath>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "auger/calib/transient_calibration.hpp"
 #include "auger/core/error.hpp"
@@ -69,11 +70,12 @@ void run_dem_transient(const DemTransientOptions& o) {
     const auto parameters = calib::resolve_card_parameters(card, r.contact_settings);
     comparisons.push_back(calib::compare_transient(parameters, r.observation, o.start_up_windows));
     before.push_back(comparison_json(comparisons.back()));
-    add_pitch_fill(before.back(), calib::compare_pitch_fill(parameters, r));
+    add_pitch_fill(before.back(), calib::compare_pitch_fill(parameters, r, comparisons.back().prediction));
     text += comparison_line("card", comparisons.back());
   }
   j["comparison"] = before;
   calib::ReducedModelCard refitted = card;
+  std::vector<calib::TransientComparison> refitted_comparisons;
   if (!o.fit.empty()) {
     const auto result = calib::refit_card_dynamics(card, split_list(o.fit), runs);
     refitted = result.card;
@@ -87,9 +89,9 @@ void run_dem_transient(const DemTransientOptions& o) {
     io::Json after = io::Json::array();
     for (const auto& r : runs) {
       const auto parameters = calib::resolve_card_parameters(refitted, r.contact_settings);
-      const auto c = calib::compare_transient(parameters, r.observation, o.start_up_windows);
+      const auto& c = refitted_comparisons.emplace_back(calib::compare_transient(parameters, r.observation, o.start_up_windows));
       after.push_back(comparison_json(c));
-      add_pitch_fill(after.back(), calib::compare_pitch_fill(parameters, r));
+      add_pitch_fill(after.back(), calib::compare_pitch_fill(parameters, r, c.prediction));
       text += comparison_line("refitted", c);
     }
     for (const auto& n : result.fit.notes) text += "note: " + n + "\n";
@@ -108,9 +110,8 @@ void run_dem_transient(const DemTransientOptions& o) {
       chart.series.push_back({"DEM " + c.name, c.prediction.window_end_s, runs[i].observation.mass_flow_kg_s, {},
                               io::SeriesStyle::Points});
       chart.series.push_back({"card", c.prediction.window_end_s, c.prediction.mass_flow_kg_s, {}, io::SeriesStyle::Lines});
-      if (!o.fit.empty()) {
-        const auto c2 = calib::compare_transient(calib::resolve_card_parameters(refitted, runs[i].contact_settings),
-                                                 runs[i].observation, o.start_up_windows);
+      if (!refitted_comparisons.empty()) {
+        const auto& c2 = refitted_comparisons[i];
         chart.series.push_back({"refitted card", c2.prediction.window_end_s, c2.prediction.mass_flow_kg_s, {},
                                 io::SeriesStyle::Lines});
       }

@@ -47,7 +47,10 @@ struct PitchFillComparison {
   std::vector<double> dem_fill, model_fill;
   double max_abs_difference = 0.0;  ///< over the conveying pitches (past the feed section)
 };
-PitchFillComparison compare_pitch_fill(const reduced::ReducedModelParameters& parameters, const DemTransientRun& run);
+struct TransientPrediction;
+/// `prediction`: the model's prediction for `run` (its state at the last window end).
+PitchFillComparison compare_pitch_fill(const reduced::ReducedModelParameters& parameters, const DemTransientRun& run,
+                                       const TransientPrediction& prediction);
 /// InputError naming the file and key when run.json lacks a contact parameter or the run is not a full conveyor.
 DemTransientRun read_dem_transient_run(const std::filesystem::path& run_dir,
                                        const std::vector<std::string>& contact_names, int revolutions_per_window = 1);
@@ -55,6 +58,7 @@ DemTransientRun read_dem_transient_run(const std::filesystem::path& run_dir,
 /// The model's prediction for the observation's windows.
 struct TransientPrediction {
   std::vector<double> window_end_s, mass_flow_kg_s, conveying_holdup_kg;
+  Eigen::VectorXd final_state;  ///< the model's state at the last window end (cells as CompartmentModel lays them)
 };
 TransientPrediction predict_transient(const reduced::ReducedModelParameters& parameters,
                                       const TransientObservation& observation);
