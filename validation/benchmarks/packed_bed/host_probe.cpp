@@ -1,7 +1,7 @@
 // host_probe: two figures of the machine under a thread-scaling benchmark, printed as one JSON line, so that a
 // 1 -> 2 thread speed-up can be read against the state of the host it was measured in (a virtual machine's two
 // processors may share a physical core with other work, or sit on different last-level caches, and this changes
-// from one half hour to the next; docs/benchmarks.md, "Tenth round").
+// from one half hour to the next; the tenth benchmark round's commit bodies).
 //   core_to_core_round_trip_ns: one cache line passed back and forth between the first two processors of the
 //     affinity mask (two atomics, median of 5 runs of 100,000 round trips): the price of the data that the
 //     threads of a force pass hand to each other every step;
