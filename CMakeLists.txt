@@ -43,6 +43,7 @@ add_subdirectory(src/stats)
 add_subdirectory(src/dem)
 add_subdirectory(src/reduced)
 add_subdirectory(src/calib)
+add_subdirectory(src/lammps)
 add_subdirectory(src/pipeline)
 add_subdirectory(src/cli)
 

@@ -1,7 +1,7 @@
 # pipeline: Evaluator interface (DEM and reduced), campaigns, sweeps, the study report.
 auger_glob_sources(pipeline_sources ${CMAKE_CURRENT_SOURCE_DIR})
 auger_add_module(pipeline SOURCES ${pipeline_sources}
-  DEPS auger::calib auger::stats auger::dem auger::reduced auger::io auger::core)
+  DEPS auger::calib auger::lammps auger::stats auger::dem auger::reduced auger::io auger::core)
 if(TARGET auger_pipeline)
   get_target_property(_auger_pipeline_type auger_pipeline TYPE)
   if(NOT _auger_pipeline_type STREQUAL "INTERFACE_LIBRARY")
