@@ -52,13 +52,16 @@ const CommandRegistrar reg(62, [](CLI::App& app) {
   CLI::App* dem = subcommand_group(app, "dem", "DEM screw-conveyor experiment and bulk-density calibration");
   auto o = std::make_shared<DemImpactCliOptions>();
   CLI::App* cmd = dem->add_subcommand(
-      "impact", "one sphere against a sphere or a flat wall with the case's materials and contact laws: restitution, "
-                "contact duration, overlap, force, JKR capture, rebound spin (auger's engine or LAMMPS)");
+      "impact",
+      "one sphere against a sphere or a flat wall with the case's materials and contact laws: restitution, "
+      "contact duration, overlap, force, JKR capture, rebound spin (auger's engine or LAMMPS)");
   cmd->add_option("case", o->card, "case card (models/cases/*.toml)")->required()->check(CLI::ExistingFile);
-  cmd->add_option("--pair", o->pair, "particle-particle (two equal spheres) or particle-wall (a plane of the wall material)")
+  cmd->add_option("--pair", o->pair,
+                  "particle-particle (two equal spheres) or particle-wall (a plane of the wall material)")
       ->check(CLI::IsMember({"particle-particle", "particle-wall"}));
   cmd->add_option("--speed", o->speed_m_s, "relative impact speed [m/s]")->required()->check(CLI::PositiveNumber);
-  cmd->add_option("--angle", o->angle_deg, "angle between the velocity and the contact normal [deg], 0 (head-on) to <90")
+  cmd->add_option("--angle", o->angle_deg,
+                  "angle between the velocity and the contact normal [deg], 0 (head-on) to <90")
       ->check(CLI::Range(0.0, 89.999));
   cmd->add_option("--engine", o->engine, "auger (default) or lammps (needs lmp: apt-get install lammps)")
       ->check(CLI::IsMember(pipeline::dem_engine_names()));
@@ -70,8 +73,9 @@ const CommandRegistrar reg(62, [](CLI::App& app) {
                   "simulated time after the touch in Hertz contact durations (default 4; 40 with JKR cohesion)");
   cmd->add_option("--set", o->sets, "KEY=VALUE card override (repeatable), e.g. model.break_off=load_controlled");
   cmd->add_option("--lammps", o->lammps, "LAMMPS executable (default: lmp in PATH)");
-  cmd->add_option("--lammps-dir", o->lammps_dir,
-                  "write and keep the LAMMPS input, log and trajectory in DIR (default: a temporary directory, removed)");
+  cmd->add_option(
+      "--lammps-dir", o->lammps_dir,
+      "write and keep the LAMMPS input, log and trajectory in DIR (default: a temporary directory, removed)");
   add_output_options(cmd, o->output);
   cmd->callback([o] { run_impact(*o); });
 });

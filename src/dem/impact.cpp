@@ -59,8 +59,9 @@ ImpactPlan plan_impact(const ImpactSetup& setup) {
           "an angle from the contact normal in [0, 90) degrees (0: head-on)");
   require(setup.steps_per_contact >= 20.0 && std::isfinite(setup.steps_per_contact), "steps_per_contact",
           setup.steps_per_contact, "at least 20 time steps per contact (1000 resolves the duration to 0.1 %)");
-  require(setup.window_contact_times == 0.0 || (setup.window_contact_times > 1.0 && setup.window_contact_times <= 1000.0),
-          "window_contact_times", setup.window_contact_times, "0 (automatic) or between 1 and 1000 contact durations");
+  require(
+      setup.window_contact_times == 0.0 || (setup.window_contact_times > 1.0 && setup.window_contact_times <= 1000.0),
+      "window_contact_times", setup.window_contact_times, "0 (automatic) or between 1 and 1000 contact durations");
   require(setup.particle.density_kg_m3 > 0.0, "particle density_kg_m3", setup.particle.density_kg_m3, "a density > 0");
 
   ImpactPlan plan;
@@ -76,7 +77,8 @@ ImpactPlan plan_impact(const ImpactSetup& setup) {
   const double angle = setup.angle_deg * std::numbers::pi / 180.0;
   plan.normal_speed_m_s = setup.speed_m_s * std::cos(angle);
   plan.tangential_speed_m_s = setup.speed_m_s * std::sin(angle);
-  plan.hertz_contact_duration_s = hertz_contact_duration(plan.m_eff_kg, plan.r_eff_m, plan.e_eff_pa, plan.normal_speed_m_s);
+  plan.hertz_contact_duration_s =
+      hertz_contact_duration(plan.m_eff_kg, plan.r_eff_m, plan.e_eff_pa, plan.normal_speed_m_s);
   plan.time_step_s = plan.hertz_contact_duration_s / setup.steps_per_contact;
   // Start just apart: a gap of 2 % of the radius or a quarter contact duration of approach, whichever is shorter.
   plan.touch_time_s = std::min(0.02 * setup.radius_m / plan.normal_speed_m_s, 0.25 * plan.hertz_contact_duration_s);
@@ -106,7 +108,8 @@ ImpactPlan plan_impact(const ImpactSetup& setup) {
   return plan;
 }
 
-ImpactOutcome impact_outcome(const ImpactSetup& setup, const ImpactPlan& plan, const std::vector<ImpactSample>& samples) {
+ImpactOutcome impact_outcome(const ImpactSetup& setup, const ImpactPlan& plan,
+                             const std::vector<ImpactSample>& samples) {
   ImpactOutcome out;
   const Vec3& n = plan.normal;
   std::size_t contact_steps = 0;
@@ -133,9 +136,11 @@ ImpactOutcome impact_outcome(const ImpactSetup& setup, const ImpactPlan& plan, c
   }
   const ImpactSample& last = samples.back();
   const Vec3 u_before = plan.velocity_a_m_s - plan.velocity_b_m_s;
-  const Vec3 u_after = last.velocity_a_m_s - (setup.target == ImpactTarget::particle_wall ? Vec3{} : last.velocity_b_m_s);
+  const Vec3 u_after =
+      last.velocity_a_m_s - (setup.target == ImpactTarget::particle_wall ? Vec3{} : last.velocity_b_m_s);
   out.restitution_normal = -dot(u_after, n) / dot(u_before, n);
-  const double slip_before = dot(contact_point_velocity(setup, n, plan.velocity_a_m_s, {}, plan.velocity_b_m_s, {}), plan.tangent);
+  const double slip_before =
+      dot(contact_point_velocity(setup, n, plan.velocity_a_m_s, {}, plan.velocity_b_m_s, {}), plan.tangent);
   const double slip_after = dot(contact_point_velocity(setup, n, last.velocity_a_m_s, last.angular_velocity_a_rad_s,
                                                        last.velocity_b_m_s, last.angular_velocity_b_rad_s),
                                 plan.tangent);
@@ -219,10 +224,15 @@ double jkr_impact_energy_loss(JkrBreakOff rule, double r_eff_m, double e_eff_pa,
   };
   double a_break = 0.0;
   switch (rule) {
-    case JkrBreakOff::load_controlled: a_break = jkr_force_minimum_radius(R, e_eff_pa, gamma_j_m2); break;
-    case JkrBreakOff::displacement_controlled: a_break = jkr_turning_point_radius(R, e_eff_pa, gamma_j_m2); break;
+    case JkrBreakOff::load_controlled:
+      a_break = jkr_force_minimum_radius(R, e_eff_pa, gamma_j_m2);
+      break;
+    case JkrBreakOff::displacement_controlled:
+      a_break = jkr_turning_point_radius(R, e_eff_pa, gamma_j_m2);
+      break;
     case JkrBreakOff::edem:  // EDEM's a_c lies below the turning point: the contact breaks on the stable branch
-      a_break = contact_radius_from_overlap(jkr_break_off_overlap(rule, R, e_eff_pa, gamma_j_m2), R, e_eff_pa, gamma_j_m2);
+      a_break =
+          contact_radius_from_overlap(jkr_break_off_overlap(rule, R, e_eff_pa, gamma_j_m2), R, e_eff_pa, gamma_j_m2);
       break;
   }
   const double a_touch = std::cbrt(c * c * R * R);  // δ = 0: a^{3/2} = cR*

@@ -47,8 +47,8 @@ ContactDescription impact_contact(const dem::ImpactSetup& setup, const dem::Impa
   return c;
 }
 
-std::string impact_input(const dem::ImpactSetup& setup, const dem::ImpactPlan& plan, const GranularCoefficients& contact,
-                         const std::string& title) {
+std::string impact_input(const dem::ImpactSetup& setup, const dem::ImpactPlan& plan,
+                         const GranularCoefficients& contact, const std::string& title) {
   const bool wall = setup.target == dem::ImpactTarget::particle_wall;
   const double total_time = static_cast<double>(plan.steps) * plan.time_step_s;
   const double reach = 4.0 * setup.radius_m + 1.5 * setup.speed_m_s * total_time;  // as auger's run_impact_samples
@@ -59,8 +59,8 @@ std::string impact_input(const dem::ImpactSetup& setup, const dem::ImpactPlan& p
      << "# parameter map (docs/lammps.md). Rerun by hand: lmp -in in.lammps\n";
   for (const std::string& note : contact.notes) in << "# approximation: " << note << "\n";
   in << "units si\natom_style sphere\natom_modify map array\nboundary f f f\nnewton off\ncomm_modify vel yes\n"
-     << "region box block " << number(-reach) << ' ' << number(reach) << ' ' << number(-reach) << ' ' << number(reach) << ' '
-     << number(wall ? -setup.radius_m : -reach) << ' ' << number(reach) << "\n"
+     << "region box block " << number(-reach) << ' ' << number(reach) << ' ' << number(-reach) << ' ' << number(reach)
+     << ' ' << number(wall ? -setup.radius_m : -reach) << ' ' << number(reach) << "\n"
      << "create_box 1 box\n"
      << "create_atoms 1 single " << vec(plan.position_a_m) << " units box\n";
   if (!wall) in << "create_atoms 1 single " << vec(plan.position_b_m) << " units box\n";
@@ -77,7 +77,8 @@ std::string impact_input(const dem::ImpactSetup& setup, const dem::ImpactPlan& p
      << "timestep " << number(plan.time_step_s) << "\n"
      << "thermo_modify lost error\n";
   // Spins are not atom vectors of LAMMPS's variables: per-atom computes, referenced as c_name[atom].
-  in << "compute wx all property/atom omegax\ncompute wy all property/atom omegay\ncompute wz all property/atom omegaz\n";
+  in << "compute wx all property/atom omegax\ncompute wy all property/atom omegay\ncompute wz all property/atom "
+        "omegaz\n";
   const std::vector<std::string> state = {"x", "y", "z", "vx", "vy", "vz", "c_wx", "c_wy", "c_wz"};
   const std::vector<std::string> force = {"fx", "fy", "fz"};
   std::string line = "$(step)" + printed(state, 1) + printed(force, 1);
@@ -105,7 +106,8 @@ std::vector<dem::ImpactSample> parse_impact_trajectory(const std::string& text, 
     while (values >> x) v.push_back(x);
     if (line.find("nan") != std::string::npos || line.find("inf") != std::string::npos) {
       throw ModelError(where + ": LAMMPS's state is not finite at trajectory line " + std::to_string(line_number) +
-                       ": '" + line + "' (fix: read log.lammps, --lammps-dir DIR keeps it; docs/lammps.md lists what LAMMPS "
+                       ": '" + line +
+                       "' (fix: read log.lammps, --lammps-dir DIR keeps it; docs/lammps.md lists what LAMMPS "
                        "20220106 gets wrong)");
     }
     if (v.size() != fields || !values.eof()) {
@@ -129,13 +131,15 @@ std::vector<dem::ImpactSample> parse_impact_trajectory(const std::string& text, 
   }
   if (samples.size() != plan.steps) {
     throw ModelError(where + ": LAMMPS wrote " + std::to_string(samples.size()) + " of the " +
-                     std::to_string(plan.steps) + " trajectory samples (fix: read log.lammps, --lammps-dir DIR keeps it)");
+                     std::to_string(plan.steps) +
+                     " trajectory samples (fix: read log.lammps, --lammps-dir DIR keeps it)");
   }
   return samples;
 }
 
 std::vector<dem::ImpactSample> run_impact_samples_lammps(const dem::ImpactSetup& setup, const dem::ImpactPlan& plan,
-                                                         const LammpsImpactOptions& options, GranularCoefficients* mapped) {
+                                                         const LammpsImpactOptions& options,
+                                                         GranularCoefficients* mapped) {
   const GranularSite site = setup.target == dem::ImpactTarget::particle_wall ? GranularSite::wall : GranularSite::pair;
   const GranularCoefficients contact = map_contact(impact_contact(setup, plan), site, options.where);
   if (mapped != nullptr) *mapped = contact;

@@ -25,10 +25,12 @@ std::string number(double v) {
 
 void map_normal(const ContactDescription& c, GranularSite site, const std::string& where, GranularCoefficients& out) {
   const double nu = c.poisson_ratio;
-  if (!(nu > -1.0 && nu < 0.5)) refuse(where, "Poisson ratio " + format_value(nu) + " outside (-1, 0.5)", "fix the material card");
+  if (!(nu > -1.0 && nu < 0.5))
+    refuse(where, "Poisson ratio " + format_value(nu) + " outside (-1, 0.5)", "fix the material card");
   // LAMMPS's E* from (E, ν): 1/E* = 2(1−ν²)/E between spheres (pair_granular mix_stiffnessE), E/(2(1−ν))
   // against a wall (fix wall/gran 20220106). Solve for E so that LAMMPS's E* is auger's.
-  out.youngs_modulus_pa = site == GranularSite::pair ? 2.0 * (1.0 - nu * nu) * c.e_eff_pa : 2.0 * (1.0 - nu) * c.e_eff_pa;
+  out.youngs_modulus_pa =
+      site == GranularSite::pair ? 2.0 * (1.0 - nu * nu) * c.e_eff_pa : 2.0 * (1.0 - nu) * c.e_eff_pa;
   out.poisson_ratio = nu;
   const bool cohesive = c.model.normal == dem::NormalLaw::jkr && c.properties.surface_energy_j_m2 > 0.0;
   out.surface_energy_j_m2 = cohesive ? c.properties.surface_energy_j_m2 : 0.0;
@@ -65,7 +67,8 @@ void map_damping(const ContactDescription& c, const std::string& where, Granular
   if (!std::isfinite(argument)) {
     refuse(where,
            "restitution " + format_value(e) + " needs a Tsuji coefficient α = √5|β| = " + format_value(alpha) +
-               ", outside the range of LAMMPS's Tsuji polynomial on [0, 1] (α from 3e-4 to 1.2728, i.e. e from about 0.114 to 0.9996)",
+               ", outside the range of LAMMPS's Tsuji polynomial on [0, 1] (α from 3e-4 to 1.2728, i.e. e from about "
+               "0.114 to 0.9996)",
            "use a restitution between 0.114 and 0.9996, or 1 (no damping)");
   }
   out.tsuji_damping = true;
@@ -82,6 +85,20 @@ void map_tangential(const ContactDescription& c, const std::string& where, Granu
       out.tangential_stiffness_pa = 8.0 * c.g_eff_pa;
       out.tangential_damping_ratio = std::sqrt(4.0 * c.g_eff_pa / c.e_eff_pa);
       out.friction = c.properties.friction;
+      if (out.friction > 0.0) {
+        out.notes.push_back(
+            "contact-point lever: LAMMPS takes the contact-point velocity at R from the centre (the "
+            "torque at R - delta/2 between spheres, R against a wall), auger both at R - delta/2 "
+            "(spheres) and R - delta (wall); oblique impacts differ by O(delta/R) (docs/lammps.md)");
+      }
+      if (out.friction > 0.0 && c.model.damping != dem::DampingLaw::none && c.properties.restitution < 1.0) {
+        out.notes.push_back(
+            "tangential sliding with damping: while the contact slides (always at its end, where the "
+            "cap mu*F_n falls to 0) LAMMPS resets the spring to carry the capped force plus the "
+            "damping term, auger to carry the capped force alone; the tangential restitution and "
+            "rebound spin of oblique impacts differ (measured e_t 0.24 vs -0.01 at 10 deg, mu 0.3, "
+            "e 0.5; 0.65 vs -0.05 at 20 deg, mu 5; docs/lammps.md)");
+      }
       return;
     case dem::TangentialLaw::mindlin_deresiewicz:
       refuse(where,
@@ -97,17 +114,21 @@ void map_rolling(const ContactDescription& c, const std::string& where, Granular
       out.rolling = false;
       return;
     case dem::RollingLaw::constant_torque:
-      refuse(where, "model.rolling = constant_torque: LAMMPS 20220106 has rolling sds only (a spring, no constant torque)",
+      refuse(where,
+             "model.rolling = constant_torque: LAMMPS 20220106 has rolling sds only (a spring, no constant torque)",
              "set model.rolling = \"epsd\" (mapped to sds, see docs/lammps.md) or \"none\"");
     case dem::RollingLaw::own_spin:
-      refuse(where, "model.rolling = own_spin: LAMMPS's rolling torque acts on the relative rolling, not on each particle's own spin",
+      refuse(where,
+             "model.rolling = own_spin: LAMMPS's rolling torque acts on the relative rolling, not on each particle's "
+             "own spin",
              "set model.rolling = \"epsd\" (mapped to sds, see docs/lammps.md) or \"none\"");
     case dem::RollingLaw::epsd:
       break;
   }
   if (!(c.rolling_reference_radius_m > 0.0) || !(c.r_eff_m > 0.0) || !(c.rolling_inertia_kg_m2 > 0.0)) {
-    throw InputError(where, "epsd rolling needs a reference contact radius, R* and I_r > 0 to be mapped to LAMMPS sds",
-                     "pass ContactDescription::rolling_reference_radius_m (internal error if this comes from a command)");
+    throw InputError(
+        where, "epsd rolling needs a reference contact radius, R* and I_r > 0 to be mapped to LAMMPS sds",
+        "pass ContactDescription::rolling_reference_radius_m (internal error if this comes from a command)");
   }
   // auger: k_r = 2.25·(2E*a)·μ_r²·R*² [N·m/rad], capped at μ_r R* F_cap, viscous η_r·2√(I_r k_r) below the cap
   // (Ai et al. 2011 model C). LAMMPS sds: torque R*·n × F_r, F_r = −k_roll ξ − γ_roll v_rl, v_rl = R*(ω_rel × n),
@@ -120,9 +141,12 @@ void map_rolling(const ContactDescription& c, const std::string& where, Granular
   out.rolling_stiffness_n_m = k_r / r2;
   out.rolling_damping_n_s_m = c.properties.rolling_damping_ratio * 2.0 * std::sqrt(c.rolling_inertia_kg_m2 * k_r) / r2;
   out.rolling_friction = mu_r;
-  out.notes.push_back("rolling epsd -> sds: auger's spring k_r = 2.25*2E*a*mu_r^2*R*^2 grows with the contact radius a; LAMMPS's is "
-                      "constant, frozen here at a = " + format_value(a) + " m (stiffer below, softer above); the cap "
-                      "mu_r R* F_cap is the same");
+  out.notes.push_back(
+      "rolling epsd -> sds: auger's spring k_r = 2.25*2E*a*mu_r^2*R*^2 grows with the contact radius a; LAMMPS's is "
+      "constant, frozen here at a = " +
+      format_value(a) +
+      " m (stiffer below, softer above); the cap "
+      "mu_r R* F_cap is the same");
 }
 
 }  // namespace
@@ -145,8 +169,10 @@ double tsuji_argument_for_alpha(double alpha) {
 
 GranularCoefficients map_contact(const ContactDescription& contact, GranularSite site, const std::string& where) {
   if (!(contact.e_eff_pa > 0.0) || !(contact.g_eff_pa > 0.0)) {
-    throw InputError(where, "E* and G* must be > 0 (got " + format_value(contact.e_eff_pa) + ", " +
-                                format_value(contact.g_eff_pa) + ")", "fix the material card's Young's moduli");
+    throw InputError(
+        where,
+        "E* and G* must be > 0 (got " + format_value(contact.e_eff_pa) + ", " + format_value(contact.g_eff_pa) + ")",
+        "fix the material card's Young's moduli");
   }
   GranularCoefficients out;
   map_normal(contact, site, where, out);
@@ -158,8 +184,8 @@ GranularCoefficients map_contact(const ContactDescription& contact, GranularSite
 
 std::string granular_arguments(const GranularCoefficients& c) {
   std::ostringstream s;
-  s << "jkr " << number(c.youngs_modulus_pa) << ' ' << number(c.damping_argument) << ' ' << number(c.poisson_ratio) << ' '
-    << number(c.surface_energy_j_m2) << " damping " << (c.tsuji_damping ? "tsuji" : "velocity");
+  s << "jkr " << number(c.youngs_modulus_pa) << ' ' << number(c.damping_argument) << ' ' << number(c.poisson_ratio)
+    << ' ' << number(c.surface_energy_j_m2) << " damping " << (c.tsuji_damping ? "tsuji" : "velocity");
   if (c.tangential_history) {
     s << " tangential mindlin " << number(c.tangential_stiffness_pa) << ' ' << number(c.tangential_damping_ratio) << ' '
       << number(c.friction);

@@ -52,12 +52,13 @@ fs::path find_lammps_executable(const std::string& name, const std::string& wher
     std::string dir;
     while (std::getline(dirs, dir, ':')) {
       if (dir.empty()) continue;
-      const fs::path candidate = fs::path(dir) / name;
+      fs::path candidate = fs::path(dir) / name;
       if (::access(candidate.c_str(), X_OK) == 0) return candidate;
     }
   }
-  throw InputError(where, "the LAMMPS executable '" + name + "' is not installed (not found in PATH)",
-                   "apt-get install lammps (Debian 12: LAMMPS 20220106 with the GRANULAR package), or use --engine auger");
+  throw InputError(
+      where, "the LAMMPS executable '" + name + "' is not installed (not found in PATH)",
+      "apt-get install lammps (Debian 12: LAMMPS 20220106 with the GRANULAR package), or use --engine auger");
 }
 
 bool lammps_available(const std::string& name) {
@@ -84,7 +85,7 @@ RunDirectory::RunDirectory(const fs::path& keep) {
     throw IoError("cannot create a temporary directory for LAMMPS in '" + fs::temp_directory_path().string() +
                   "': " + std::strerror(errno));
   }
-  path_ = buffer.data();
+  path_ = fs::path(std::string(buffer.data()));  // a copy of the name mkdtemp filled in
   remove_ = true;
 }
 
@@ -117,6 +118,7 @@ void run_lammps(const fs::path& directory, const LammpsRun& run) {
   posix_spawn_file_actions_addopen(&actions, 2, screen.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   std::vector<std::string> args = {executable.string(), "-in", run.input_file, "-log", "log.lammps", "-nocite"};
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   pid_t pid = 0;
@@ -154,7 +156,8 @@ void run_lammps(const fs::path& directory, const LammpsRun& run) {
   } else if (WIFSIGNALED(status)) {
     what = "LAMMPS was killed by signal " + std::to_string(WTERMSIG(status)) + "; last output: " + tail(screen_text, 5);
   } else {
-    what = "LAMMPS exited with status " + std::to_string(WEXITSTATUS(status)) + "; last output: " + tail(screen_text, 5);
+    what =
+        "LAMMPS exited with status " + std::to_string(WEXITSTATUS(status)) + "; last output: " + tail(screen_text, 5);
   }
   throw ModelError(run.where + ": " + what +
                    " (fix: the parameter map in docs/lammps.md says what auger writes; rerun with the LAMMPS files "

@@ -10,7 +10,8 @@ namespace auger::pipeline {
 namespace {
 constexpr std::array<DemEngineEntry, 2> engines = {{
     {"auger", DemEngine::auger, "auger's own engine (OpenMP, this machine)"},
-    {"lammps", DemEngine::lammps, "LAMMPS (the lmp executable; contact coefficients from the parameter map, docs/lammps.md)"},
+    {"lammps", DemEngine::lammps,
+     "LAMMPS (the lmp executable; contact coefficients from the parameter map, docs/lammps.md)"},
 }};
 }  // namespace
 
@@ -18,6 +19,7 @@ std::span<const DemEngineEntry> dem_engines() noexcept { return engines; }
 
 std::vector<std::string> dem_engine_names() {
   std::vector<std::string> names;
+  names.reserve(engines.size());
   for (const DemEngineEntry& e : engines) names.emplace_back(e.name);
   return names;
 }

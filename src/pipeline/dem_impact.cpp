@@ -30,7 +30,8 @@ dem::ImpactSetup dem_impact_setup(const DemCase& c, const DemImpactOptions& opti
   s.target = options.target;
   s.particle = k.particles.material;
   s.wall = k.contacts.wall_material;
-  s.properties = options.target == dem::ImpactTarget::particle_wall ? k.contacts.particle_wall : k.contacts.particle_particle;
+  s.properties =
+      options.target == dem::ImpactTarget::particle_wall ? k.contacts.particle_wall : k.contacts.particle_particle;
   s.model = k.contacts.model;
   s.radius_m = options.radius_m > 0.0 ? options.radius_m : 0.5 * (k.particles.radius_min_m + k.particles.radius_max_m);
   s.speed_m_s = options.speed_m_s;
@@ -62,7 +63,8 @@ DemImpactResult run_dem_impact(const DemCase& c, const DemImpactOptions& options
   const double gamma = r.setup.model.normal == dem::NormalLaw::jkr ? r.setup.properties.surface_energy_j_m2 : 0.0;
   if (gamma > 0.0) {
     r.jkr_pull_off_force_n = dem::jkr_pull_off_force(p.r_eff_m, gamma);
-    r.jkr_sticking_speed_m_s = dem::jkr_sticking_speed(r.setup.model.break_off, p.m_eff_kg, p.r_eff_m, p.e_eff_pa, gamma);
+    r.jkr_sticking_speed_m_s =
+        dem::jkr_sticking_speed(r.setup.model.break_off, p.m_eff_kg, p.r_eff_m, p.e_eff_pa, gamma);
   }
   return r;
 }
@@ -129,9 +131,9 @@ std::string dem_impact_text(const DemCase& c, const DemImpactOptions& options, c
   t << "dem impact, case " << c.name << ", " << dem::impact_target_name(options.target) << " at "
     << short_number(r.setup.speed_m_s) << " m/s, " << short_number(r.setup.angle_deg) << " deg, engine "
     << dem_engine_name(options.engine) << "\n"
-    << "  restitution normal " << short_number(o.restitution_normal) << ", tangential " << short_number(o.restitution_tangential)
-    << "\n  contact duration " << short_number(o.contact_duration_s) << " s (Hertz closed form "
-    << short_number(r.plan.hertz_contact_duration_s) << " s)\n"
+    << "  restitution normal " << short_number(o.restitution_normal) << ", tangential "
+    << short_number(o.restitution_tangential) << "\n  contact duration " << short_number(o.contact_duration_s)
+    << " s (Hertz closed form " << short_number(r.plan.hertz_contact_duration_s) << " s)\n"
     << "  max overlap " << short_number(o.max_overlap_m) << " m (Hertz " << short_number(r.hertz_max_overlap_m)
     << " m), max force " << short_number(o.max_force_n) << " N (Hertz " << short_number(r.hertz_max_force_n) << " N)\n"
     << "  max tensile force " << short_number(o.max_tensile_force_n) << " N";
@@ -139,7 +141,8 @@ std::string dem_impact_text(const DemCase& c, const DemImpactOptions& options, c
     t << " (pull-off 3 pi gamma R* " << short_number(r.jkr_pull_off_force_n) << " N; undamped sticking speed "
       << short_number(r.jkr_sticking_speed_m_s) << " m/s)";
   }
-  t << "\n  stuck " << (o.stuck ? "yes" : "no") << ", rebound spin " << short_number(o.rebound_spin_rad_s) << " rad/s\n";
+  t << "\n  stuck " << (o.stuck ? "yes" : "no") << ", rebound spin " << short_number(o.rebound_spin_rad_s)
+    << " rad/s\n";
   if (r.lammps_coefficients) {
     t << "  LAMMPS contact: " << lammps::granular_arguments(*r.lammps_coefficients) << "\n";
     for (const std::string& n : r.lammps_coefficients->notes) t << "  approximation: " << n << "\n";

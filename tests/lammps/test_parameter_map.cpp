@@ -140,13 +140,15 @@ TEST(LammpsParameterMap, EpsdRollingBecomesSdsAtTheStatedReferenceRadius) {
   c.properties.rolling_damping_ratio = 0.3;
   const GranularCoefficients g = map_contact(c, GranularSite::pair, "pair");
   ASSERT_TRUE(g.rolling);
-  const double k_r = 2.25 * 2.0 * c.e_eff_pa * c.rolling_reference_radius_m * 0.01 * c.r_eff_m * c.r_eff_m;  // Ai et al. eq. 15
+  const double k_r =
+      2.25 * 2.0 * c.e_eff_pa * c.rolling_reference_radius_m * 0.01 * c.r_eff_m * c.r_eff_m;  // Ai et al. eq. 15
   EXPECT_NEAR(g.rolling_stiffness_n_m * c.r_eff_m * c.r_eff_m, k_r, 1e-9 * k_r);
   const double c_r = 0.3 * 2.0 * std::sqrt(c.rolling_inertia_kg_m2 * k_r);
   EXPECT_NEAR(g.rolling_damping_n_s_m * c.r_eff_m * c.r_eff_m, c_r, 1e-9 * c_r);
   EXPECT_DOUBLE_EQ(g.rolling_friction, 0.1);
-  ASSERT_FALSE(g.notes.empty());
-  EXPECT_NE(g.notes.front().find("frozen"), std::string::npos);
+  bool stated = false;
+  for (const std::string& note : g.notes) stated = stated || note.find("frozen") != std::string::npos;
+  EXPECT_TRUE(stated) << "the EPSD -> SDS approximation is stated in the notes";
   const std::string args = granular_arguments(g);
   EXPECT_NE(args.find(" rolling sds "), std::string::npos) << args;
   EXPECT_EQ(args.rfind("jkr ", 0), 0u) << args;
@@ -158,4 +160,20 @@ TEST(LammpsParameterMap, TangentialNoneWritesNoTangentialForce) {
   c.model.tangential = dem::TangentialLaw::none;
   const std::string args = granular_arguments(map_contact(c, GranularSite::pair, "pair"));
   EXPECT_NE(args.find("tangential linear_nohistory 0 0"), std::string::npos) << args;
+}
+
+TEST(LammpsParameterMap, TheTangentialDifferencesAreStated) {
+  const auto has = [](const GranularCoefficients& g, const char* text) {
+    for (const std::string& note : g.notes)
+      if (note.find(text) != std::string::npos) return true;
+    return false;
+  };
+  ContactDescription c = hertz_contact();  // e = 0.5, μ = 0.4
+  const GranularCoefficients damped = map_contact(c, GranularSite::wall, "wall");
+  EXPECT_TRUE(has(damped, "sliding with damping"));
+  EXPECT_TRUE(has(damped, "lever"));
+  c.properties.restitution = 1.0;
+  EXPECT_FALSE(has(map_contact(c, GranularSite::wall, "wall"), "sliding with damping"));
+  c.properties.friction = 0.0;
+  EXPECT_TRUE(map_contact(c, GranularSite::wall, "wall").notes.empty()) << "frictionless, undamped: the map is exact";
 }

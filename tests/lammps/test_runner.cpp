@@ -64,10 +64,12 @@ TEST(LammpsRunner, MissingExecutableNamesTheFix) {
 
 TEST(LammpsRunner, ALammpsErrorNamesTheCaseAndTheLogLine) {
   const fs::path dir = scratch("fake_error");
-  const fs::path lmp = fake_lmp(dir, "echo 'LAMMPS (29 Sep 2021)'\n"
-                                     "echo 'ERROR: Illegal pair_coeff command (src/GRANULAR/pair_granular.cpp:123)'\n"
-                                     "echo 'ERROR: Illegal pair_coeff command (src/GRANULAR/pair_granular.cpp:123)' > log.lammps\n"
-                                     "exit 1");
+  const fs::path lmp =
+      fake_lmp(dir,
+               "echo 'LAMMPS (29 Sep 2021)'\n"
+               "echo 'ERROR: Illegal pair_coeff command (src/GRANULAR/pair_granular.cpp:123)'\n"
+               "echo 'ERROR: Illegal pair_coeff command (src/GRANULAR/pair_granular.cpp:123)' > log.lammps\n"
+               "exit 1");
   const fs::path run_dir = scratch("fake_error_run");
   LammpsRun run;
   run.executable = lmp.string();
@@ -94,7 +96,8 @@ TEST(LammpsRunner, ALammpsErrorNamesTheCaseAndTheLogLine) {
 
 TEST(LammpsRunner, AFailedImpactLeavesNoTemporaryDirectory) {
   const fs::path dir = scratch("fake_impact");
-  const fs::path lmp = fake_lmp(dir, "pwd > " + (dir / "where.txt").string() + "\necho 'ERROR: boom' > log.lammps\nexit 1");
+  const fs::path lmp =
+      fake_lmp(dir, "pwd > " + (dir / "where.txt").string() + "\necho 'ERROR: boom' > log.lammps\nexit 1");
   LammpsImpactOptions o;
   o.executable = lmp.string();
   EXPECT_THROW(run_impact_lammps(small_setup(dem::ImpactTarget::particle_wall), o), ModelError);

@@ -47,10 +47,12 @@ TEST(ImpactClosedForms, HertzDurationOverlapAndForce) {
       ASSERT_TRUE(o.touched && !o.stuck);
       const double d = hertz_max_overlap(plan.m_eff_kg, plan.r_eff_m, plan.e_eff_pa, v);
       const double f = hertz_max_force(plan.m_eff_kg, plan.r_eff_m, plan.e_eff_pa, v);
-      std::printf("%s v = %.1f m/s: t_c %.6g s (Hertz %.6g, %+.3f %%), overlap %.6g m (%+.4f %%), force %.6g N "
-                  "(%+.4f %%), e %.6f\n", name(target), v, o.contact_duration_s, plan.hertz_contact_duration_s,
-                  100 * (o.contact_duration_s / plan.hertz_contact_duration_s - 1), o.max_overlap_m,
-                  100 * (o.max_overlap_m / d - 1), o.max_force_n, 100 * (o.max_force_n / f - 1), o.restitution_normal);
+      std::printf(
+          "%s v = %.1f m/s: t_c %.6g s (Hertz %.6g, %+.3f %%), overlap %.6g m (%+.4f %%), force %.6g N "
+          "(%+.4f %%), e %.6f\n",
+          name(target), v, o.contact_duration_s, plan.hertz_contact_duration_s,
+          100 * (o.contact_duration_s / plan.hertz_contact_duration_s - 1), o.max_overlap_m,
+          100 * (o.max_overlap_m / d - 1), o.max_force_n, 100 * (o.max_force_n / f - 1), o.restitution_normal);
       EXPECT_NEAR(o.contact_duration_s / plan.hertz_contact_duration_s, 1.0, 5e-3);
       EXPECT_NEAR(o.max_overlap_m / d, 1.0, 1e-3);
       EXPECT_NEAR(o.max_force_n / f, 1.0, 1e-3);
@@ -91,7 +93,11 @@ TEST(ImpactClosedForms, JkrCaptureBelowTheStickingSpeedAndReboundAbove) {
       s.model.normal = NormalLaw::jkr;
       s.model.break_off = rule;
       s.properties.surface_energy_j_m2 = 0.05;
-      const ImpactPlan probe = [&] { ImpactSetup p = s; p.speed_m_s = 1.0; return plan_impact(p); }();
+      const ImpactPlan probe = [&] {
+        ImpactSetup p = s;
+        p.speed_m_s = 1.0;
+        return plan_impact(p);
+      }();
       const double v_s = jkr_sticking_speed(rule, probe.m_eff_kg, probe.r_eff_m, probe.e_eff_pa, 0.05);
       s.speed_m_s = 0.95 * v_s;
       const ImpactOutcome below = run_impact(s);
@@ -100,10 +106,11 @@ TEST(ImpactClosedForms, JkrCaptureBelowTheStickingSpeedAndReboundAbove) {
       s.speed_m_s = 2.0 * v_s;
       const ImpactOutcome fast = run_impact(s);
       const double f_c = jkr_pull_off_force(probe.r_eff_m, 0.05);
-      std::printf("%s rule %d: v_s = %.5g m/s; 0.95 v_s stuck %d; 1.05 v_s stuck %d (e %.4f); 2 v_s e %.4f, "
-                  "max tension %.6g N = %.5f F_c\n", name(target), static_cast<int>(rule), v_s, below.stuck,
-                  above.stuck, above.restitution_normal, fast.restitution_normal, fast.max_tensile_force_n,
-                  fast.max_tensile_force_n / f_c);
+      std::printf(
+          "%s rule %d: v_s = %.5g m/s; 0.95 v_s stuck %d; 1.05 v_s stuck %d (e %.4f); 2 v_s e %.4f, "
+          "max tension %.6g N = %.5f F_c\n",
+          name(target), static_cast<int>(rule), v_s, below.stuck, above.stuck, above.restitution_normal,
+          fast.restitution_normal, fast.max_tensile_force_n, fast.max_tensile_force_n / f_c);
       EXPECT_TRUE(below.stuck);
       EXPECT_FALSE(above.stuck);
       // Energy: e² = 1 − (v_s/v)² for an undamped JKR impact (W lost from ½m*v²): 0.305 at 1.05 v_s, 0.866 at 2 v_s.

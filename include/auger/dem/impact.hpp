@@ -31,9 +31,9 @@ struct ImpactSetup {
   Material wall;                     ///< the plane (particle_wall)
   InteractionProperties properties;  ///< of the contact simulated (particle–particle or particle–wall)
   ContactModelChoice model;
-  double radius_m = 0.0;             ///< of each sphere
-  double speed_m_s = 0.0;            ///< relative speed before the contact (> 0)
-  double angle_deg = 0.0;            ///< between the relative velocity and the contact normal, [0, 90)
+  double radius_m = 0.0;   ///< of each sphere
+  double speed_m_s = 0.0;  ///< relative speed before the contact (> 0)
+  double angle_deg = 0.0;  ///< between the relative velocity and the contact normal, [0, 90)
   /// Time step = Hertz contact duration at the normal speed / this (>= 20).
   double steps_per_contact = 1000.0;
   /// Simulated time after the touch, in Hertz contact durations (> 1); 0: 4 without cohesion, 40 with (a JKR
@@ -44,17 +44,17 @@ struct ImpactSetup {
 /// The derived quantities and the initial state of an impact (the same for every engine).
 struct ImpactPlan {
   double r_eff_m = 0.0, m_eff_kg = 0.0, e_eff_pa = 0.0, g_eff_pa = 0.0;
-  double mass_kg = 0.0;                  ///< of one sphere
+  double mass_kg = 0.0;  ///< of one sphere
   double normal_speed_m_s = 0.0, tangential_speed_m_s = 0.0;
   double hertz_contact_duration_s = 0.0;  ///< at the normal speed, no cohesion, no damping
   double time_step_s = 0.0;
   std::size_t steps = 0;
-  double touch_time_s = 0.0;             ///< when the surfaces meet (the approach starts at a small gap)
+  double touch_time_s = 0.0;  ///< when the surfaces meet (the approach starts at a small gap)
   /// Unit normal from the target to the moving sphere at the touch and the unit tangential direction of the
   /// incoming relative velocity (pair: −x and +y, the pair on the x axis at the touch; wall: +z and +x).
   Vec3 normal, tangent;
-  Vec3 position_a_m, velocity_a_m_s;     ///< the moving sphere ("a", id 0) at t = 0
-  Vec3 position_b_m, velocity_b_m_s;     ///< the other sphere of a pair (id 1) at t = 0; unused for the wall
+  Vec3 position_a_m, velocity_a_m_s;  ///< the moving sphere ("a", id 0) at t = 0
+  Vec3 position_b_m, velocity_b_m_s;  ///< the other sphere of a pair (id 1) at t = 0; unused for the wall
 };
 /// Validates the setup (InputError naming the field and value) and plans it.
 ImpactPlan plan_impact(const ImpactSetup& setup);
@@ -75,14 +75,15 @@ struct ImpactOutcome {
   /// Tangential velocity of the contact points (rotation included) along the incoming direction, after over
   /// before (1: no tangential loss, < 0: reversed); NaN for a normal impact or when stuck.
   double restitution_tangential = 0.0;
-  double contact_duration_s = 0.0;      ///< steps with a non-zero contact force × time step (NaN when stuck)
-  double max_overlap_m = 0.0;           ///< largest geometric overlap of the surfaces
-  double max_force_n = 0.0;             ///< largest repulsive normal force
-  double max_tensile_force_n = 0.0;     ///< largest attractive normal force (JKR pull-off), >= 0
-  double rebound_spin_rad_s = 0.0;      ///< |ω| of the moving sphere at the end
+  double contact_duration_s = 0.0;   ///< steps with a non-zero contact force × time step (NaN when stuck)
+  double max_overlap_m = 0.0;        ///< largest geometric overlap of the surfaces
+  double max_force_n = 0.0;          ///< largest repulsive normal force
+  double max_tensile_force_n = 0.0;  ///< largest attractive normal force (JKR pull-off), >= 0
+  double rebound_spin_rad_s = 0.0;   ///< |ω| of the moving sphere at the end
 };
 /// Reads the samples of every step (in order, one per time step) into the outcome.
-ImpactOutcome impact_outcome(const ImpactSetup& setup, const ImpactPlan& plan, const std::vector<ImpactSample>& samples);
+ImpactOutcome impact_outcome(const ImpactSetup& setup, const ImpactPlan& plan,
+                             const std::vector<ImpactSample>& samples);
 
 /// The impact on auger's own engine (Simulation: the DEM's neighbour list, contact kernels and integrator).
 std::vector<ImpactSample> run_impact_samples(const ImpactSetup& setup, const ImpactPlan& plan);

@@ -21,8 +21,8 @@ struct LammpsImpactOptions {
 /// Hertz contact radius at the undamped maximum overlap of this impact).
 ContactDescription impact_contact(const dem::ImpactSetup& setup, const dem::ImpactPlan& plan);
 /// The LAMMPS input script of the impact; the trajectory goes to `trajectory.txt` (one line per step).
-std::string impact_input(const dem::ImpactSetup& setup, const dem::ImpactPlan& plan, const GranularCoefficients& contact,
-                         const std::string& title);
+std::string impact_input(const dem::ImpactSetup& setup, const dem::ImpactPlan& plan,
+                         const GranularCoefficients& contact, const std::string& title);
 /// Reads trajectory.txt: one sample per step 1..plan.steps; ModelError naming `where` when lines are missing or
 /// unreadable.
 std::vector<dem::ImpactSample> parse_impact_trajectory(const std::string& text, const dem::ImpactSetup& setup,

@@ -29,10 +29,10 @@ class RunDirectory {
 };
 
 struct LammpsRun {
-  std::string executable = "lmp";   ///< name or path of the LAMMPS executable
+  std::string executable = "lmp";        ///< name or path of the LAMMPS executable
   std::string input_file = "in.lammps";  ///< in the run directory
-  std::string where;                ///< the case (and what is run) for messages
-  double timeout_s = 600.0;         ///< the run is killed after this
+  std::string where;                     ///< the case (and what is run) for messages
+  double timeout_s = 600.0;              ///< the run is killed after this
 };
 
 /// Runs `executable -in input_file -log log.lammps -screen screen.txt -nocite` in `directory` and waits. Throws

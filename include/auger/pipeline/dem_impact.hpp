@@ -18,11 +18,11 @@ struct DemImpactOptions {
   double speed_m_s = 0.0;
   double angle_deg = 0.0;
   DemEngine engine = DemEngine::auger;
-  double radius_m = 0.0;              ///< 0: the mean of the case's particle radius range
+  double radius_m = 0.0;  ///< 0: the mean of the case's particle radius range
   double steps_per_contact = 1000.0;
   double window_contact_times = 0.0;  ///< 0: automatic (dem::ImpactSetup)
   std::string lammps_executable = "lmp";
-  std::filesystem::path lammps_dir;   ///< keep the LAMMPS files here (empty: temporary, removed)
+  std::filesystem::path lammps_dir;  ///< keep the LAMMPS files here (empty: temporary, removed)
 };
 
 /// The impact of the case's particles: particle–particle uses the case's particle_particle coefficients,
@@ -34,10 +34,10 @@ struct DemImpactResult {
   dem::ImpactPlan plan;
   dem::ImpactOutcome outcome;
   std::optional<lammps::GranularCoefficients> lammps_coefficients;  ///< with the LAMMPS engine
-  double hertz_max_overlap_m = 0.0;       ///< closed forms at the normal speed (no cohesion, no damping)
+  double hertz_max_overlap_m = 0.0;  ///< closed forms at the normal speed (no cohesion, no damping)
   double hertz_max_force_n = 0.0;
-  double jkr_pull_off_force_n = 0.0;      ///< 3πγR* (0 without cohesion)
-  double jkr_sticking_speed_m_s = 0.0;    ///< undamped, the case's break-off rule (0 without cohesion)
+  double jkr_pull_off_force_n = 0.0;    ///< 3πγR* (0 without cohesion)
+  double jkr_sticking_speed_m_s = 0.0;  ///< undamped, the case's break-off rule (0 without cohesion)
 };
 
 DemImpactResult run_dem_impact(const DemCase& c, const DemImpactOptions& options);
