@@ -13,6 +13,7 @@ option(AUGER_BUILD_BENCH "Build benchmarks" ON)
 option(AUGER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AUGER_WERROR "Treat warnings as errors" OFF)
 option(AUGER_FUZZ "Build libFuzzer targets (clang)" OFF)
+option(AUGER_BUILD_PYTHON "Build the Python module (pybind11; skipped with a note when pybind11 or Python is missing)" ON)
 
 # --- Required dependencies (all Debian packages; see docs/dependencies.md) ---------------------------
 # The component lists are reused by the installed augerConfig.cmake (cmake/augerConfig.cmake.in).
@@ -45,6 +46,9 @@ add_subdirectory(src/reduced)
 add_subdirectory(src/calib)
 add_subdirectory(src/pipeline)
 add_subdirectory(src/cli)
+if(AUGER_BUILD_PYTHON)
+  add_subdirectory(src/python)  # the `auger` Python package (docs/python.md)
+endif()
 
 include(AugerInstall)  # cmake --install and the exported CMake package (docs/install.md)
 include(AugerPackage)  # cpack -G DEB

@@ -1,5 +1,5 @@
 # Unit tests: one directory per module, one executable per test_*.cpp (see cmake/AugerHelpers.cmake).
-foreach(module core io stats dem reduced calib pipeline cli install)
+foreach(module core io stats dem reduced calib pipeline cli install python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

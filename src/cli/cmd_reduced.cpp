@@ -7,6 +7,7 @@
 
 #include "auger/calib/model_card.hpp"
 #include "auger/calib/reduced_calibration.hpp"
+#include "auger/calib/reduced_fit_table.hpp"
 #include "auger/core/error.hpp"
 #include "auger/core/math.hpp"
 #include "auger/core/sha256.hpp"
@@ -236,23 +237,6 @@ void run_transient(const ReducedCliOptions& o) {
   emit(o.output, w.str(), j);
 }
 
-calib::CalibratedParameter parse_calibrated_parameter(const std::string& name, const std::string& spec) {
-  using CP = calib::CalibratedParameter;
-  const CP all[] = {CP::volumetric_efficiency,       CP::max_fill,
-                    CP::backflow_coefficient,        CP::intake_time_constant_s,
-                    CP::fill_efficiency_slope,       CP::clearance_leak_mass_flow_kg_s,
-                    CP::intake_saturation_max_kg_s,  CP::roll_off_critical_froude,
-                    CP::roll_off_strength,           CP::aeration_coefficient};
-  std::vector<std::string> names;
-  for (CP c : all) {
-    if (calib::to_string(c) == name) return c;
-    names.push_back(calib::to_string(c));
-  }
-  const std::string near = closest_match(name, names);
-  throw InputError("--closure " + spec, "'" + name + "' is not a calibratable parameter",
-                   near.empty() ? "use one of the model's parameter names" : "did you mean '" + near + "'?");
-}
-
 /// Value of a column in a CSV cell that may be empty (DEM records write null as an empty cell): NaN then.
 std::vector<double> optional_numeric_column(const io::CsvTable& table, const char* name, std::size_t rows) {
   std::vector<double> out(rows, std::nan(""));
@@ -270,122 +254,40 @@ std::vector<double> optional_numeric_column(const io::CsvTable& table, const cha
 void run_fit(const ReducedCliOptions& o) {
   const auto table = io::read_csv(o.truth);
   const std::size_t n_rows = table.n_rows();
-  calib::CalibrationSetup setup;
-  if (!o.card.empty()) setup.base = calib::read_reduced_model_card(o.card).parameters;
-  // Closures: --closure PARAM[:speed][:C1,C2,...] (repeat); without any, the efficiency closure of --contacts and
-  // --speed-term, plus a constant back-flow coefficient when the table has back-flow.
-  std::vector<std::string> contact_names;
-  const auto contact_index = [&](const std::string& name) {
-    for (std::size_t j = 0; j < contact_names.size(); ++j)
-      if (contact_names[j] == name) return j;
-    table.column_index(name);  // InputError with a suggestion when the column is missing
-    contact_names.push_back(name);
-    return contact_names.size() - 1;
-  };
-  std::vector<std::string> observe = split_list(o.observe);
-  const auto observed = [&](const char* what) { return std::find(observe.begin(), observe.end(), what) != observe.end(); };
-  for (const auto& w : observe)
-    if (w != "flow" && w != "fill" && w != "velocity" && w != "backflow")
-      throw InputError("--observe " + o.observe, "'" + w + "' is not an observable", "choose from flow,fill,velocity,backflow");
-  if (o.closures.empty()) {
-    calib::ParameterClosure eta;
-    eta.parameter = calib::CalibratedParameter::volumetric_efficiency;
-    eta.initial_value = setup.base.volumetric_efficiency;
-    eta.speed_term = o.speed_term;
-    for (const auto& c : split_list(o.contacts)) eta.contact_terms.push_back(contact_index(c));
-    setup.closures.push_back(eta);
-    if (table.has_column("backflow_kg_s") && observed("backflow")) {
-      calib::ParameterClosure kb;
-      kb.parameter = calib::CalibratedParameter::backflow_coefficient;
-      kb.initial_value = 0.01;
-      setup.closures.push_back(kb);
-    }
-  } else {
-    for (const auto& spec : o.closures) {
-      const auto parts = split(spec, ':', false);
-      if (parts.empty() || parts.size() > 3 || parts[0].empty())
-        throw InputError("--closure " + spec, "a closure is written PARAM[:speed][:CONTACT,CONTACT...]",
-                         "e.g. --closure volumetric_efficiency:speed:friction_pp,friction_pw");
-      calib::ParameterClosure c;
-      c.parameter = parse_calibrated_parameter(parts[0], spec);
-      c.initial_value = calib::settable_parameter(setup.base, parts[0]);
-      std::size_t next = 1;
-      if (parts.size() > next && parts[next] == "speed") {
-        c.speed_term = true;
-        ++next;
-      }
-      if (parts.size() > next) {
-        for (const auto& name : split_list(parts[next])) {
-          // NAME^2 / NAME^3: a square / cube term of that contact, besides or instead of its linear term;
-          // A*B: an interaction term; speed*NAME: a speed x contact interaction (needs the speed part)
-          const auto ends_with = [&](const char* tail) {
-            return name.size() > 2 && name.compare(name.size() - 2, 2, tail) == 0;
-          };
-          if (name.rfind("speed*", 0) == 0) {
-            if (!c.speed_term)
-              throw InputError("--closure " + spec, "'" + name + "' without the speed part",
-                               "write PARAM:speed:...," + name);
-            c.speed_contact_terms.push_back(contact_index(name.substr(6)));
-          } else if (const auto star = name.find('*'); star != std::string::npos)
-            c.product_terms.emplace_back(contact_index(name.substr(0, star)), contact_index(name.substr(star + 1)));
-          else if (ends_with("^2"))
-            c.square_terms.push_back(contact_index(name.substr(0, name.size() - 2)));
-          else if (ends_with("^3"))
-            c.cube_terms.push_back(contact_index(name.substr(0, name.size() - 2)));
-          else
-            c.contact_terms.push_back(contact_index(name));
-        }
-        ++next;
-      }
-      if (next != parts.size())
-        throw InputError("--closure " + spec, "the middle part may only be 'speed'", "e.g. --closure max_fill:fill_level");
-      setup.closures.push_back(c);
-    }
-  }
-  setup.use_mass_flow = observed("flow");
-  setup.use_fill = observed("fill");
-  setup.use_axial_velocity = observed("velocity");
-  setup.use_backflow = observed("backflow");
-  setup.uncertainty.mass_flow_kg_s = o.flow_sd_kg_s;
-  setup.uncertainty.conveying_fill = o.fill_sd;
-
-  // Rows: all but the held-out ones (1-based data-row numbers) go into the fit.
-  std::vector<bool> held_out(n_rows, false);
+  calib::ReducedFitSpec spec;
+  if (!o.card.empty()) spec.base = calib::read_reduced_model_card(o.card).parameters;
+  spec.closures = o.closures;
+  spec.contacts = split_list(o.contacts);
+  spec.speed_term = o.speed_term;
+  spec.observe = split_list(o.observe);
+  spec.flow_sd_kg_s = o.flow_sd_kg_s;
+  spec.fill_sd = o.fill_sd;
   for (const auto& r : split_list(o.hold_out)) {
     double v = 0;
     if (!parse_finite_double(r, v) || v < 1 || v > static_cast<double>(n_rows) || v != std::floor(v))
       throw InputError("--hold-out " + o.hold_out, "'" + r + "' is not a data-row number 1.." + std::to_string(n_rows),
                        "list 1-based row numbers of the truth table, e.g. --hold-out 2,7");
-    held_out[static_cast<std::size_t>(v) - 1] = true;
+    spec.hold_out_rows.push_back(static_cast<std::size_t>(v));
   }
+  calib::TruthTableColumns columns;
+  columns.rows = n_rows;
+  columns.has = [&](const std::string& name) { return table.has_column(name); };
+  columns.required = [&](const std::string& name) { return table.numeric_column(name); };
+  columns.optional = [&](const std::string& name) { return optional_numeric_column(table, name.c_str(), n_rows); };
+  const auto problem = calib::make_reduced_fit_problem(columns, spec);
+  const auto& contact_names = problem.contact_names;
+  const auto& dem = problem.fitted;
+  const auto& holdout = problem.held_out;
+  const auto& fitted_rows = problem.fitted_rows;
+  const auto& held_rows = problem.held_out_rows;
+  std::vector<bool> held_out(n_rows, false);
+  for (std::size_t r : held_rows) held_out[r - 1] = true;
   const auto rpm = table.numeric_column("rpm");
   const auto q = table.numeric_column("mass_flow_kg_s");
-  const auto fill = optional_numeric_column(table, "fill_ratio", n_rows);
-  const auto vel = optional_numeric_column(table, "axial_velocity_m_s", n_rows);
-  const auto back = optional_numeric_column(table, "backflow_kg_s", n_rows);
   std::vector<std::vector<double>> contacts;
   contacts.reserve(contact_names.size());
   for (const auto& c : contact_names) contacts.push_back(table.numeric_column(c));
-  calib::DemTable dem, holdout;
-  dem.contact_parameter_names = holdout.contact_parameter_names = contact_names;
-  std::vector<std::size_t> fitted_rows, held_rows;
-  for (std::size_t i = 0; i < n_rows; ++i) {
-    calib::DemObservation ob;
-    ob.speed_rpm = rpm[i];
-    ob.mass_flow_kg_s = q[i];
-    ob.conveying_fill = fill[i];
-    ob.axial_velocity_m_s = vel[i];
-    ob.backflow_kg_s = back[i];
-    for (const auto& c : contacts) ob.contact_parameters.push_back(c[i]);
-    if (held_out[i]) {
-      holdout.rows.push_back(ob);
-      held_rows.push_back(i + 1);
-    } else {
-      dem.rows.push_back(ob);
-      fitted_rows.push_back(i + 1);
-    }
-  }
-  const auto result = calib::calibrate_reduced_model(dem, setup);
+  const auto result = calib::calibrate_reduced_model(dem, problem.setup);
   calib::ReducedModelCard card = calib::card_from_calibration(result, contact_names);
   card.name = o.out_card.empty() ? "fitted" : std::filesystem::path(o.out_card).stem().string();
 
