@@ -16,6 +16,7 @@ namespace {
 
 std::vector<calib::NamedColumn> named_columns(const std::vector<Column>& columns) {
   std::vector<calib::NamedColumn> out;
+  out.reserve(columns.size());
   for (const auto& [name, values] : columns) out.push_back({name, values});
   return out;
 }

@@ -24,6 +24,7 @@ using FactorTuple = std::tuple<std::string, double, double, std::string>;
 
 std::vector<stats::Factor> to_factors(const std::vector<FactorTuple>& factors) {
   std::vector<stats::Factor> out;
+  out.reserve(factors.size());
   for (const auto& [name, low, high, unit] : factors) out.push_back({name, low, high, unit});
   return out;
 }
@@ -141,7 +142,7 @@ stats::OptimizeOptions optimize_options(const std::string& rule, const std::stri
   return o;
 }
 
-py::object optimize(const Fit& f, const std::string& goal, py::object target, const std::string& rule,
+py::object optimize(const Fit& f, const std::string& goal, const py::object& target, const std::string& rule,
                     const std::string& region, double confidence) {
   const auto options = optimize_options(rule, region, confidence);
   stats::OptimumResult best;
@@ -237,6 +238,7 @@ void bind_screening(py::module_& m) {
         const auto s = screen(names, is_dummy, coded, response, error, n_pooled, pooling_alpha, where);
         const auto factors = to_factors(levels);
         std::vector<std::string> path_names;
+        path_names.reserve(factors.size());
         for (const auto& f : factors) path_names.push_back(f.name);
         if (direction != "ascent" && direction != "descent")
           throw InputError("direction='" + direction + "'", "unknown direction", "use ascent or descent");

@@ -42,7 +42,7 @@ void raise(PyObject* type, const std::string& message, const InputError* input) 
   }
 }
 
-void translate(std::exception_ptr pending) {
+void translate(std::exception_ptr pending) {  // NOLINT(performance-unnecessary-value-param): pybind11 signature
   try {
     if (pending) std::rethrow_exception(pending);
   } catch (const InputError& e) {
