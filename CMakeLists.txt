@@ -48,6 +48,8 @@ add_subdirectory(src/pipeline)
 add_subdirectory(src/cli)
 if(AUGER_BUILD_PYTHON)
   add_subdirectory(src/python)  # the `auger` Python package (docs/python.md)
+else()
+  message(STATUS "auger: Python module not built (AUGER_BUILD_PYTHON is OFF)")
 endif()
 
 include(AugerInstall)  # cmake --install and the exported CMake package (docs/install.md)

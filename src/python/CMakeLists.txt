@@ -16,7 +16,11 @@ function(auger_python_has_numpy_pandas result candidate)
 endfunction()
 find_program(AUGER_PYTHON_EXECUTABLE NAMES python3 NAMES_PER_DIR VALIDATOR auger_python_has_numpy_pandas
              DOC "Python interpreter the module is built for (needs numpy and pandas)")
-if(NOT AUGER_PYTHON_EXECUTABLE)
+set(_usable TRUE)
+if(AUGER_PYTHON_EXECUTABLE)  # also when given on the command line, which find_program does not validate
+  auger_python_has_numpy_pandas(_usable "${AUGER_PYTHON_EXECUTABLE}")
+endif()
+if(NOT AUGER_PYTHON_EXECUTABLE OR NOT _usable)
   message(STATUS "auger: Python module not built: no python3 with numpy and pandas (apt-get install python3-numpy python3-pandas)")
   return()
 endif()
