@@ -13,6 +13,7 @@ option(AUGER_BUILD_BENCH "Build benchmarks" ON)
 option(AUGER_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(AUGER_WERROR "Treat warnings as errors" OFF)
 option(AUGER_FUZZ "Build libFuzzer targets (clang)" OFF)
+option(AUGER_BUILD_PYTHON "Build the Python module (pybind11; skipped with a note when pybind11 or Python is missing)" ON)
 
 # --- Required dependencies (all Debian packages; see docs/dependencies.md) ---------------------------
 # The component lists are reused by the installed augerConfig.cmake (cmake/augerConfig.cmake.in).
@@ -46,6 +47,11 @@ add_subdirectory(src/calib)
 add_subdirectory(src/lammps)
 add_subdirectory(src/pipeline)
 add_subdirectory(src/cli)
+if(AUGER_BUILD_PYTHON)
+  add_subdirectory(src/python)  # the `auger` Python package (docs/python.md)
+else()
+  message(STATUS "auger: Python module not built (AUGER_BUILD_PYTHON is OFF)")
+endif()
 
 include(AugerInstall)  # cmake --install and the exported CMake package (docs/install.md)
 include(AugerPackage)  # cpack -G DEB
