@@ -43,21 +43,27 @@ std::vector<DoubleField> geometry_fields(reduced::ScrewGeometry& g) {
            "feed + conveying section (>= feed_length_m; screw_length_m / pitch_m * cells_per_pitch <= 10000)"}};
 }
 std::vector<DoubleField> parameter_fields(reduced::ReducedModelParameters& p) {
-  return {{"bulk_density_kg_m3", &p.bulk_density_kg_m3, "kg/m^3", 0, kInf, "rho_b, loose bulk density (> 0)"},
-          {"volumetric_efficiency", &p.volumetric_efficiency, "", 0, 1.5,
-           "eta0, axial bulk advance per revolution / pitch at low fill (Roberts 1999; > 0)"},
-          {"fill_efficiency_slope", &p.fill_efficiency_slope, "", -2, 1,
-           "c_phi: eta = eta0 (1 - c_phi phi), in (-2, 1); negative: the bulk advances faster when the pitch is fuller"},
-          {"max_fill", &p.max_fill, "", 0, 1.5, "phi_max, fill the feed cells tend to (fraction of flight volume; > 0)"},
-          {"intake_time_constant_s", &p.intake_time_constant_s, "s", 0, kInf, "tau_in, feed-cell filling time (> 0)"},
-          {"backflow_coefficient", &p.backflow_coefficient, "", 0, kInf,
-           "kappa_b, holdup fraction slipping back per cell passage"}};
+  return {
+      {"bulk_density_kg_m3", &p.bulk_density_kg_m3, "kg/m^3", 0, kInf, "rho_b, loose bulk density (> 0)"},
+      {"volumetric_efficiency", &p.volumetric_efficiency, "", 0, 1.5,
+       "eta0, axial bulk advance per revolution / pitch at low fill (Roberts 1999; > 0)"},
+      {"fill_efficiency_slope", &p.fill_efficiency_slope, "", -2, 1,
+       "c_phi: eta = eta0 (1 - c_phi phi), in (-2, 1); negative: the bulk advances faster when the pitch is fuller"},
+      {"max_fill", &p.max_fill, "", 0, 2.0,
+       "phi_max, fill the feed cells tend to (loose-bulk fraction of the flight volume; above 1: compacted)"},
+      {"intake_time_constant_s", &p.intake_time_constant_s, "s", 0, kInf, "tau_in, feed-cell filling time (> 0)"},
+      {"backflow_coefficient", &p.backflow_coefficient, "", 0, kInf,
+       "kappa_b, holdup fraction slipping back per cell passage"}};
 }
 // Keys added after schema version 1 appeared: optional on reading (defaults), always written.
 std::vector<DoubleField> optional_parameter_fields(reduced::ReducedModelParameters& p) {
-  return {{"efficiency_speed_slope", &p.efficiency_speed_slope, "", -kInf, kInf,
-           "s_eta: eta0(n) = eta0 + s_eta (n / n_ref - 1)"},
-          {"reference_speed_rpm", &p.reference_speed_rpm, "r/min", 0, kInf, "n_ref of efficiency_speed_slope (> 0)"}};
+  return {
+      {"efficiency_speed_slope", &p.efficiency_speed_slope, "", -kInf, kInf,
+       "s_eta: eta0(n) = eta0 + s_eta (n / n_ref - 1)"},
+      {"reference_speed_rpm", &p.reference_speed_rpm, "r/min", 0, kInf,
+       "n_ref of efficiency_speed_slope and intake_speed_exponent (> 0)"},
+      {"intake_speed_exponent", &p.intake_speed_exponent, "", 0, 2,
+       "beta: tau_in(n) = tau_in (n_ref / n)^beta; 1: the intake fills a feed cell in a fixed number of revolutions"}};
 }
 struct OptionFields {
   const char* name;

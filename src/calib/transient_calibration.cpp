@@ -73,7 +73,7 @@ bool at_range_edge(const reduced::ReducedModelParameters& p, const std::string& 
 
 // Parameters that may take either sign are fitted as they are; the others through their logarithm.
 bool is_signed_parameter(const std::string& name) {
-  return name == "fill_efficiency_slope" || name == "efficiency_speed_slope";
+  return name == "fill_efficiency_slope" || name == "efficiency_speed_slope" || name == "intake_speed_exponent";
 }
 
 void check_observation(const TransientObservation& o) {

@@ -85,7 +85,8 @@ Box simulation_box(const ConveyorCase& c) {
 
 constexpr const char* state_magic = "auger-conveyor-state";
 // Version 2: discharged spheres are deleted (version 1 parked them on a lattice: its park slots cannot be resumed).
-constexpr int state_version = 2;
+// Version 3: each sample carries the hopper level.
+constexpr int state_version = 3;
 
 class StateWriter {
  public:
@@ -224,6 +225,9 @@ void validate_conveyor_case(const ConveyorCase& c) {
     require(c.hopper.height_m > 8.0 * c.particles.radius_max_m, "hopper.height_m", c.hopper.height_m,
             "give a hopper taller than 8 particle radii");
     require(c.hopper.feed_interval_s > 0.0, "hopper.feed_interval_s", c.hopper.feed_interval_s, "give > 0");
+    require(std::isfinite(c.hopper.level_fraction) && c.hopper.level_fraction > 0.0 && c.hopper.level_fraction <= 1.0,
+            "hopper.level_fraction", c.hopper.level_fraction,
+            "give the powder level the factory holds as a fraction of the hopper height, in (0, 1]");
     require(std::isfinite(c.prefill_fill_level) && c.prefill_fill_level >= 0.0 && c.prefill_fill_level <= 2.0,
             "prefill.fill_level", c.prefill_fill_level,
             "give a fill ratio in [0, 2] (0: empty start; 1: the card's bulk density in the free volume)");
@@ -546,35 +550,78 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   }
 
   // --- factory (full) -------------------------------------------------------------------------------------------
+  // The hopper's powder level: the mass of the active spheres above the tube window and inside the hopper's
+  // footprint, spread at the loose bulk density over that footprint, as a fraction of the hopper height.
+  const double hopper_footprint_m2 = c.feed_length_m * c.hopper.width_m;
+  auto hopper_level = [&]() {
+    const double base = hopper_base_z(c), w = 0.5 * c.hopper.width_m;
+    const double x_lo = c.tube_start_m, x_hi = c.tube_start_m + c.feed_length_m;
+    const auto& p = sim.particles();
+    double mass = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec3& x = p.position_m[i];
+      if (!active[p.id[i]] || x.z < base || x.x < x_lo || x.x > x_hi || std::abs(x.y) > w) continue;
+      mass += p.mass_kg[i];
+    }
+    return mass / (c.bulk_density_kg_m3 * hopper_footprint_m2 * c.hopper.height_m);
+  };
+  // Every feed_interval_s: random sequential insertion, clear of every sphere, in the band from the hopper's
+  // powder level (at least 4 radii below the target) up to the target level, of at most the mass that brings the
+  // level to the target and at most max_per_feed spheres, so that the hopper holds its level whatever the screw
+  // draws (up to max_per_feed spheres per interval). Clearance is checked on a grid of cells 2 r_max wide.
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   auto feed = [&]() {
-    const double z_top = hopper_base_z(c) + c.hopper.height_m;
+    const double base = hopper_base_z(c), h = c.hopper.height_m;
     const double rmax = c.particles.radius_max_m;
-    const double band_lo = z_top - 5.0 * rmax, band_hi = z_top - rmax;
+    const double level = hopper_level();
+    if (level >= c.hopper.level_fraction) return;
+    const double band_hi = std::min(base + c.hopper.level_fraction * h, base + h - rmax);
+    const double band_lo = std::max(base + rmax, std::min(base + level * h, band_hi - 4.0 * rmax));
+    if (band_hi <= band_lo) return;
+    const double deficit_kg = (c.hopper.level_fraction - level) * c.bulk_density_kg_m3 * hopper_footprint_m2 * h;
+    const std::size_t wanted = std::min<std::size_t>(
+        c.hopper.max_per_feed, static_cast<std::size_t>(std::ceil(deficit_kg / mean_particle_mass)));
     const double w = 0.5 * c.hopper.width_m;
+    const double cell = 2.0 * rmax;
+    const Vec3 lo{c.tube_start_m - cell, -w - cell, band_lo - cell};
+    const auto cells_along = [&](double extent) { return static_cast<std::size_t>(std::ceil(extent / cell)) + 1; };
+    const std::size_t nx = cells_along(c.feed_length_m + 2.0 * cell), ny = cells_along(2.0 * w + 2.0 * cell),
+                      nz = cells_along(band_hi - band_lo + 2.0 * cell);
+    std::vector<std::vector<std::pair<Vec3, double>>> grid(nx * ny * nz);
+    auto cell_of = [&](const Vec3& x, std::size_t& ix, std::size_t& iy, std::size_t& iz) {
+      const double fx = (x.x - lo.x) / cell, fy = (x.y - lo.y) / cell, fz = (x.z - lo.z) / cell;
+      if (fx < 0.0 || fy < 0.0 || fz < 0.0) return false;
+      ix = static_cast<std::size_t>(fx), iy = static_cast<std::size_t>(fy), iz = static_cast<std::size_t>(fz);
+      return ix < nx && iy < ny && iz < nz;
+    };
     const auto& p = sim.particles();
-    std::vector<Vec3> near_centres;
-    std::vector<double> near_radii;
     for (std::size_t i = 0; i < p.size(); ++i) {
-      if (!active[p.id[i]] || p.position_m[i].z < band_lo - 2.0 * rmax) continue;
-      near_centres.push_back(p.position_m[i]);
-      near_radii.push_back(p.radius_m[i]);
+      std::size_t ix = 0, iy = 0, iz = 0;
+      if (!active[p.id[i]] || !cell_of(p.position_m[i], ix, iy, iz)) continue;
+      grid[(iz * ny + iy) * nx + ix].emplace_back(p.position_m[i], p.radius_m[i]);
     }
     std::size_t inserted = 0;
     const std::size_t attempts = 30 * c.hopper.max_per_feed;
-    for (std::size_t a = 0; a < attempts && inserted < c.hopper.max_per_feed; ++a) {
+    for (std::size_t a = 0; a < attempts && inserted < wanted; ++a) {
       const double radius =
           c.particles.radius_min_m + (c.particles.radius_max_m - c.particles.radius_min_m) * unit(rng);
       const Vec3 centre{c.tube_start_m + radius + (c.feed_length_m - 2.0 * radius) * unit(rng),
                         -w + radius + (2.0 * (w - radius)) * unit(rng), band_lo + (band_hi - band_lo) * unit(rng)};
+      std::size_t ix = 0, iy = 0, iz = 0;
+      cell_of(centre, ix, iy, iz);  // inside the grid: the grid spans the band with a cell of margin
       bool clear = true;
-      for (std::size_t k = 0; k < near_centres.size() && clear; ++k) {
-        const double gap = near_radii[k] + radius;
-        clear = norm2(near_centres[k] - centre) >= gap * gap;
-      }
+      for (std::size_t jz = iz - 1; jz <= iz + 1 && clear; ++jz)
+        for (std::size_t jy = iy - 1; jy <= iy + 1 && clear; ++jy)
+          for (std::size_t jx = ix - 1; jx <= ix + 1 && clear; ++jx)
+            for (const auto& [other, other_radius] : grid[(jz * ny + jy) * nx + jx]) {
+              const double gap = other_radius + radius;
+              if (norm2(other - centre) < gap * gap) {
+                clear = false;
+                break;
+              }
+            }
       if (!clear) continue;
-      near_centres.push_back(centre);
-      near_radii.push_back(radius);
+      grid[(iz * ny + iy) * nx + ix].emplace_back(centre, radius);
       ++inserted;
       const std::uint32_t id = sim.add_particle(centre, Vec3{}, radius, particle_material);
       register_insert(id, sim.particles().mass_kg.back());
@@ -802,7 +849,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       w.list("samples", result.samples, [](std::ostream& o, const FlowSample& f) {
         for (double v : {f.time_s, f.mass_flow_kg_s, f.forward_kg_s, f.backward_kg_s, f.backflow_kg_s,
                          f.axial_velocity_m_s, f.holdup_kg, f.fill_ratio, f.load_torque_nm, f.drive_power_w,
-                         f.kinetic_energy_j, f.mean_overlap_ratio, f.max_overlap_ratio}) {
+                         f.kinetic_energy_j, f.mean_overlap_ratio, f.max_overlap_ratio, f.hopper_level}) {
           o << StateWriter::hex(v) << ' ';
         }
         o << f.contact_count << ' ' << f.particle_count;
@@ -916,7 +963,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     for (auto& f : result.samples) {
       for (double* v : {&f.time_s, &f.mass_flow_kg_s, &f.forward_kg_s, &f.backward_kg_s, &f.backflow_kg_s,
                         &f.axial_velocity_m_s, &f.holdup_kg, &f.fill_ratio, &f.load_torque_nm, &f.drive_power_w,
-                        &f.kinetic_energy_j, &f.mean_overlap_ratio, &f.max_overlap_ratio}) {
+                        &f.kinetic_energy_j, &f.mean_overlap_ratio, &f.max_overlap_ratio, &f.hopper_level}) {
         *v = r.real();
       }
       f.contact_count = r.integer();
@@ -1018,6 +1065,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
                               0.5 * p.inertia_kg_m2[i] * norm2(p.angular_velocity_rad_s[i]);
       }
       s.contact_count = static_cast<std::int64_t>(sim.active_contacts());
+      if (!periodic) s.hopper_level = hopper_level();
       const OverlapStatistics overlaps =
           conveyor_overlaps(p, active, *screw, r_tube, periodic ? -inf_length : c.tube_start_m,
                             periodic ? inf_length : c.tube_end_m, periodic ? periodic_length(c) : 0.0, tube_shell);
@@ -1107,9 +1155,12 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   const double sense = omega >= 0.0 ? 1.0 : -1.0;
   result.torque_nm = {-load.mean * sense, load.ci_half_width};
   result.power_w = steady([](const FlowSample& s) { return s.drive_power_w; });
+  result.hopper_level = steady([](const FlowSample& s) { return s.hopper_level; });
+  result.hopper_level_min = first < result.samples.size() ? result.samples[first].hopper_level : 0.0;
   for (std::size_t k = first; k < result.samples.size(); ++k) {
     result.mean_overlap_ratio += result.samples[k].mean_overlap_ratio;
     result.max_overlap_ratio = std::max(result.max_overlap_ratio, result.samples[k].max_overlap_ratio);
+    result.hopper_level_min = std::min(result.hopper_level_min, result.samples[k].hopper_level);
   }
   if (result.samples.size() > first) result.mean_overlap_ratio /= static_cast<double>(result.samples.size() - first);
 

@@ -87,6 +87,8 @@ RunRecord make_run_record(const ConveyorCase& c, const ConveyorResult& r) {
       {"lag1_batch_correlation", r.mass_flow.estimate.lag1_batch_correlation},
       {"mean_overlap_ratio", r.mean_overlap_ratio},
       {"max_overlap_ratio", r.max_overlap_ratio},
+      {"hopper_level", r.hopper_level.mean},
+      {"hopper_level_min", r.hopper_level_min},
   };
   return rec;
 }

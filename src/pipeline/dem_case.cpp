@@ -145,7 +145,10 @@ io::TableSpec make_case_spec() {
   h.real("width_m", "m", 0.08, 1e-3, 10.0, "width across the axis (< tube inner diameter)")
       .real("height_m", "m", 0.2, 1e-3, 10.0, "height above the tube")
       .real("feed_interval_s", "s", 0.02, 1e-5, 100.0, "the factory tops up the hopper this often")
-      .integer("max_per_feed", 400, 1, 1000000, "particles per top-up at most");
+      .integer("max_per_feed", 400, 1, 1000000, "particles per top-up at most")
+      .real("level_fraction", "", 0.9, 0.01, 1.0,
+            "powder level the factory holds, fraction of height_m (the level of the hopper's mass at the loose bulk "
+            "density)");
   root.table(h);
   io::TableSpec pf("prefill", "pre-filled start of the full conveyor (docs/conveyor.md, \"Pre-filled start\")");
   pf.real("fill_level", "", 0.0, 0.0, 2.0,
@@ -423,6 +426,7 @@ DemCase load_dem_case(const std::filesystem::path& case_card, const CardOverride
   c.hopper.height_m = h.real("height_m");
   c.hopper.feed_interval_s = h.real("feed_interval_s");
   c.hopper.max_per_feed = static_cast<std::size_t>(h.integer("max_per_feed"));
+  c.hopper.level_fraction = h.real("level_fraction");
   c.prefill_fill_level = k.table("prefill").real("fill_level");
   const auto& r = k.table("run");
   c.duration_s = r.real("duration_s");
@@ -632,12 +636,12 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
       io::write_file_atomic(staging / "run.csv", run_record_csv(out.record));
       io::CsvWriter samples({"time_s", "mass_flow_kg_s", "forward_kg_s", "backward_kg_s", "backflow_kg_s",
                              "axial_velocity_m_s", "holdup_kg", "fill_ratio", "load_torque_Nm", "drive_power_W",
-                             "kinetic_energy_J", "contacts", "particles"});
+                             "kinetic_energy_J", "contacts", "particles", "hopper_level"});
       for (const auto& s : out.result.samples) {
         samples.row(std::vector<double>{s.time_s, s.mass_flow_kg_s, s.forward_kg_s, s.backward_kg_s, s.backflow_kg_s,
                                         s.axial_velocity_m_s, s.holdup_kg, s.fill_ratio, s.load_torque_nm,
                                         s.drive_power_w, s.kinetic_energy_j, static_cast<double>(s.contact_count),
-                                        static_cast<double>(s.particle_count)});
+                                        static_cast<double>(s.particle_count), s.hopper_level});
       }
       samples.write(staging / "samples.csv");
       if (!pvd.empty()) io::write_pvd(staging / "conveyor.pvd", pvd);

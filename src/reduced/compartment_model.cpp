@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "auger/core/error.hpp"
@@ -48,7 +49,9 @@ void validate(const ReducedModelParameters& p) {
           p.volumetric_efficiency, "in (0, 1.5]");
   require(p.fill_efficiency_slope > -2 && p.fill_efficiency_slope < 1, "fill_efficiency_slope",
           p.fill_efficiency_slope, "in (-2, 1)");
-  require(p.max_fill > 0 && p.max_fill <= 1.5, "max_fill", p.max_fill, "in (0, 1.5]");
+  require(p.max_fill > 0 && p.max_fill <= 2.0, "max_fill", p.max_fill, "in (0, 2]");
+  require(p.intake_speed_exponent >= 0 && p.intake_speed_exponent <= 2.0, "intake_speed_exponent",
+          p.intake_speed_exponent, "in [0, 2]");
   require(p.intake_time_constant_s > 0, "intake_time_constant_s", p.intake_time_constant_s, "> 0");
   require(p.backflow_coefficient >= 0, "backflow_coefficient", p.backflow_coefficient, ">= 0");
   require(std::isfinite(p.efficiency_speed_slope), "efficiency_speed_slope", p.efficiency_speed_slope, "finite");
@@ -192,6 +195,14 @@ CompartmentModel::Rates CompartmentModel::rates_at(double speed_rpm) const {
   }
   r.forward_rate_per_s = r.base_efficiency * roll_off * passages_per_s;
   r.backflow_rate_per_s = parameters_.backflow_coefficient * passages_per_s;
+  // A speed-driven intake (beta > 0) stops with the screw: tau_in(0) is infinite.
+  if (parameters_.intake_speed_exponent == 0.0)
+    r.intake_time_constant_s = parameters_.intake_time_constant_s;
+  else if (speed_rpm <= 0.0)
+    r.intake_time_constant_s = std::numeric_limits<double>::infinity();
+  else
+    r.intake_time_constant_s = parameters_.intake_time_constant_s *
+                               std::pow(parameters_.reference_speed_rpm / speed_rpm, parameters_.intake_speed_exponent);
   return r;
 }
 
@@ -217,16 +228,16 @@ double CompartmentModel::backflow_flux(const Rates& r, double m_downstream, doub
 }
 
 double CompartmentModel::intake_flux(const Rates& r, double m, double* derivative) const {
-  const double linear = (r.fill_target_kg - m) / parameters_.intake_time_constant_s;
+  const double linear = (r.fill_target_kg - m) / r.intake_time_constant_s;
   const IntakeSaturationOption& s = parameters_.intake_saturation;
   if (!s.enabled) {
-    *derivative = -1.0 / parameters_.intake_time_constant_s;
+    *derivative = -1.0 / r.intake_time_constant_s;
     return linear;
   }
   // q = q_lin / (1 + |q_lin| / q_max): linear for small q, bounded by q_max (per feed cell).
   const double q_max = s.max_intake_mass_flow_kg_s / static_cast<double>(feed_cell_count_);
   const double denominator = 1.0 + std::abs(linear) / q_max;
-  *derivative = -1.0 / parameters_.intake_time_constant_s / (denominator * denominator);
+  *derivative = -1.0 / r.intake_time_constant_s / (denominator * denominator);
   return linear / denominator;
 }
 
@@ -334,7 +345,7 @@ void CompartmentModel::parameter_derivative(double t, const ConstVectorRef& y, E
     case SensitivityParameter::max_fill:
     case SensitivityParameter::intake_time_constant_s:
       // q = g(q_lin), q_lin = (phi_max M_cell - m) / tau, dq/dm = -g'/tau; so dq/dphi_max = -(dq/dm) M_cell and
-      // dq/dtau = (dq/dm) q_lin.
+      // dq/dtau = (dq/dm) q_lin; with tau(n) = tau f(n), dq/dtau = (dq/dm) (phi_max M_cell - m) / tau.
       for (Eigen::Index i = 0; i < feed_cell_count_; ++i) {
         intake_flux(r, y[1 + i], &derivative);
         const double d = sensitivity_parameters_[static_cast<std::size_t>(j)] == SensitivityParameter::max_fill

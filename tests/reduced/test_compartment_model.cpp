@@ -25,6 +25,8 @@ ReducedModelParameters everything_on() {
   p.intake_saturation = {true, 1.5};
   p.centrifugal_roll_off = {true, 0.5, 2.0};
   p.bulk_density_drift = {true, 0.1};
+  p.intake_speed_exponent = 1.0;
+  p.reference_speed_rpm = 90.0;
   return p;
 }
 
@@ -95,6 +97,42 @@ TEST(CompartmentModel, SteadyStateMatchesClosedFormWithoutBackflow) {
     }
     EXPECT_DOUBLE_EQ(predict_steady_mass_flow(p, rpm), ss.mass_flow_kg_s);
   }
+}
+
+// The same closed form with a speed-driven intake, tau_in(n) = tau_in (n_ref / n)^beta: a = r_f tau_in(n). For
+// beta = 1, a = eta0 k tau_in n_ref / 60 does not depend on the speed, so Q / (rho_b A p n) is the same at every
+// speed (the intake fills a feed cell in a fixed number of revolutions); beta = 0 is the test above.
+TEST(CompartmentModel, SpeedDrivenIntakeMatchesClosedForm) {
+  for (const double beta : {0.5, 1.0, 2.0}) {
+    double ratio_at_60 = 0.0;
+    for (const double rpm : {60.0, 100.0, 150.0}) {
+      ReducedModelParameters p;
+      p.intake_time_constant_s = 0.4;
+      p.intake_speed_exponent = beta;
+      p.reference_speed_rpm = 100.0;
+      const CompartmentModel model(p, SpeedSchedule::constant(rpm));
+      const double tau = 0.4 * std::pow(100.0 / rpm, beta);
+      const double rf = p.volumetric_efficiency * auger::units::rpm_to_rev_s(rpm) * p.cells_per_pitch;
+      const double mf = p.max_fill * p.bulk_density_kg_m3 * p.geometry.flight_area_m2() * model.cell_length_m();
+      const double a = rf * tau, s = a / (1 + a);
+      const double q_exact = rf * mf * (1 - std::pow(s, static_cast<double>(model.feed_cell_count())));
+      const double q = predict_steady_mass_flow(p, rpm);
+      EXPECT_NEAR(q, q_exact, 1e-12 * q_exact) << "beta " << beta << ", " << rpm << " r/min";
+      const double ratio = q / full_fill_capacity_kg_s(p, rpm);
+      if (rpm == 60.0) ratio_at_60 = ratio;
+      if (beta == 1.0) EXPECT_NEAR(ratio, ratio_at_60, 1e-12) << rpm;
+      if (beta == 2.0 && rpm > 60.0) EXPECT_GT(ratio, ratio_at_60 + 1e-3) << rpm;  // intake outpaces the screw
+    }
+  }
+  ReducedModelParameters bad;
+  bad.intake_speed_exponent = 2.5;
+  EXPECT_THROW(validate(bad), auger::InputError);
+  // A speed-driven intake stops with the screw.
+  ReducedModelParameters p;
+  p.intake_speed_exponent = 1.0;
+  const CompartmentModel model(p, SpeedSchedule::constant(0.0));
+  double derivative = 1.0;
+  EXPECT_EQ(model.intake_flux(model.rates_at(0.0), 0.0, &derivative), 0.0);
 }
 
 // Closed form with back-flow (r_b = kappa_b n k, rho = r_b / r_f). Conveying cells j = Nf+1..N carry the constant

@@ -111,34 +111,38 @@ TEST(Sensitivities, StartUpOutflowMatchesFiniteDifferencesOfSimulations) {
 }
 
 TEST(Sensitivities, SteadyLimitMatchesDerivativeOfClosedForm) {
-  // Q = r_f M_f (1 - s^Nf), r_f = eta0 n k, M_f = phi_max M_cell, a = r_f tau, s = a / (1 + a).
-  ReducedModelParameters p;
-  p.intake_time_constant_s = 0.4;
-  const double rpm = 100.0;
-  SimulationOptions o;
-  o.end_time_s = 150.0;  // ~50 residence times
-  o.output_interval_s = 50.0;
-  o.integrator.relative_tolerance = 1e-10;
-  o.integrator.absolute_tolerance = 1e-13;
-  o.sensitivity_parameters = {SensitivityParameter::volumetric_efficiency, SensitivityParameter::max_fill,
-                              SensitivityParameter::intake_time_constant_s};
-  const Trajectory tr = simulate(p, SpeedSchedule::constant(rpm), o);
-  const CompartmentModel model(p, SpeedSchedule::constant(rpm));
-  const double nk = auger::units::rpm_to_rev_s(rpm) * p.cells_per_pitch;
-  const double rf = p.volumetric_efficiency * nk, tau = p.intake_time_constant_s;
-  const double m_cell = p.bulk_density_kg_m3 * p.geometry.flight_area_m2() * model.cell_length_m();
-  const double mf = p.max_fill * m_cell, a = rf * tau, s = a / (1 + a);
-  const double nf = static_cast<double>(model.feed_cell_count());
-  const double ds_da = 1 / ((1 + a) * (1 + a));
-  const double dq_deta = nk * mf * (1 - std::pow(s, nf)) - rf * mf * nf * std::pow(s, nf - 1) * ds_da * nk * tau;
-  const double dq_dphi = rf * m_cell * (1 - std::pow(s, nf));
-  const double dq_dtau = -rf * mf * nf * std::pow(s, nf - 1) * ds_da * rf;
-  const Eigen::VectorXd& g = tr.outflow_sensitivity.back();
-  EXPECT_NEAR(g[0], dq_deta, 1e-6 * std::abs(dq_deta));
-  EXPECT_NEAR(g[1], dq_dphi, 1e-6 * std::abs(dq_dphi));
-  EXPECT_NEAR(g[2], dq_dtau, 1e-6 * std::abs(dq_dtau));
-  std::printf("steady dQ/deta0 %.6f (closed form %.6f), dQ/dphi_max %.6f (%.6f), dQ/dtau %.6f (%.6f)\n", g[0], dq_deta,
-              g[1], dq_dphi, g[2], dq_dtau);
+  for (const double beta : {0.0, 1.0}) {  // tau_in(n) = tau_in (n_ref / n)^beta at 80 r/min when beta = 1
+    // Q = r_f M_f (1 - s^Nf), r_f = eta0 n k, M_f = phi_max M_cell, a = r_f tau, s = a / (1 + a).
+    ReducedModelParameters p;
+    p.intake_time_constant_s = 0.4;
+    p.intake_speed_exponent = beta;
+    const double rpm = beta == 0.0 ? 100.0 : 80.0;
+    const double tau_factor = std::pow(p.reference_speed_rpm / rpm, beta);
+    SimulationOptions o;
+    o.end_time_s = 150.0;  // ~50 residence times
+    o.output_interval_s = 50.0;
+    o.integrator.relative_tolerance = 1e-10;
+    o.integrator.absolute_tolerance = 1e-13;
+    o.sensitivity_parameters = {SensitivityParameter::volumetric_efficiency, SensitivityParameter::max_fill,
+                                SensitivityParameter::intake_time_constant_s};
+    const Trajectory tr = simulate(p, SpeedSchedule::constant(rpm), o);
+    const CompartmentModel model(p, SpeedSchedule::constant(rpm));
+    const double nk = auger::units::rpm_to_rev_s(rpm) * p.cells_per_pitch;
+    const double rf = p.volumetric_efficiency * nk, tau = p.intake_time_constant_s * tau_factor;
+    const double m_cell = p.bulk_density_kg_m3 * p.geometry.flight_area_m2() * model.cell_length_m();
+    const double mf = p.max_fill * m_cell, a = rf * tau, s = a / (1 + a);
+    const double nf = static_cast<double>(model.feed_cell_count());
+    const double ds_da = 1 / ((1 + a) * (1 + a));
+    const double dq_deta = nk * mf * (1 - std::pow(s, nf)) - rf * mf * nf * std::pow(s, nf - 1) * ds_da * nk * tau;
+    const double dq_dphi = rf * m_cell * (1 - std::pow(s, nf));
+    const double dq_dtau = -rf * mf * nf * std::pow(s, nf - 1) * ds_da * rf * tau_factor;  // d/d(tau_in)
+    const Eigen::VectorXd& g = tr.outflow_sensitivity.back();
+    EXPECT_NEAR(g[0], dq_deta, 1e-6 * std::abs(dq_deta));
+    EXPECT_NEAR(g[1], dq_dphi, 1e-6 * std::abs(dq_dphi));
+    EXPECT_NEAR(g[2], dq_dtau, 1e-6 * std::abs(dq_dtau));
+    std::printf("steady dQ/deta0 %.6f (closed form %.6f), dQ/dphi_max %.6f (%.6f), dQ/dtau %.6f (%.6f)\n", g[0],
+                dq_deta, g[1], dq_dphi, g[2], dq_dtau);
+  }
 }
 
 }  // namespace

@@ -57,6 +57,9 @@ struct HopperSpec {
   double height_m = 0.2;          ///< above the intersection of its side walls with the tube
   double feed_interval_s = 0.02;  ///< the factory tops up the hopper this often
   std::size_t max_per_feed = 400; ///< particles added per top-up at most
+  /// Powder level the factory holds: fraction of height_m, measured as the level of the hopper's powder mass at
+  /// the loose bulk density (hopper_level). Each top-up fills the space from that level up to this one.
+  double level_fraction = 0.9;
 };
 
 /// Largest periodic fill_level accepted (the case schema and the driver's check share it): above 1 a pitch holds
@@ -109,6 +112,9 @@ struct FlowSample {
   double kinetic_energy_j = 0.0;      ///< translational + rotational, of the particles in the system, at the window end
   std::int64_t contact_count = 0;     ///< particle–particle and particle–wall contacts with a force, at the window end
   std::int64_t particle_count = 0;    ///< particles in the system (discharged ones excluded), at the window end
+  /// Full mode: powder level in the hopper as a fraction of its height, from the mass above the tube window at
+  /// the loose bulk density (1 = full to the top), at the window end; 0 in periodic mode.
+  double hopper_level = 0.0;
   /// Overlap δ/r of the contacts between spheres and of spheres with the screw and the tube, at the window end
   /// (r of the smaller sphere; geometric overlap of the centres, a JKR neck included): mean and largest.
   double mean_overlap_ratio = 0.0;
@@ -126,6 +132,8 @@ struct ConveyorResult {
   double mass_flow_kg_s = 0.0, mass_flow_ci_kg_s = 0.0;
   double steady_start_s = 0.0;
   SteadyValue fill_ratio, axial_velocity_m_s, backflow_kg_s, torque_nm, power_w;
+  SteadyValue hopper_level;            ///< full mode: FlowSample::hopper_level over the steady samples
+  double hopper_level_min = 0.0;       ///< full mode: its lowest steady sample (a starved hopper shows here)
   double load_torque_nm = 0.0;         ///< steady mean of the particles' torque on the screw about +axis (signed)
   std::vector<double> holdup_per_pitch_kg;   ///< at the end
   std::vector<double> fill_ratio_per_pitch;  ///< at the end

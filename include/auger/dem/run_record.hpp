@@ -28,7 +28,9 @@ struct RunRecord {
 /// backflow_ci_kg_s, torque_Nm, torque_ci_Nm, power_W, power_ci_W, residence_time_s, residence_time_sd_s,
 /// plug_flow_bound_kg_s, volumetric_efficiency, inserted_count, discharged_count, in_system_count,
 /// inserted_mass_kg, discharged_mass_kg, in_system_mass_kg, particles, steps, batches, confidence,
-/// lag1_batch_correlation, mean_overlap_ratio, max_overlap_ratio (δ/r over the steady samples). residence_time_* are NaN (null in JSON, empty in CSV) when nothing was discharged.
+/// lag1_batch_correlation, mean_overlap_ratio, max_overlap_ratio (δ/r over the steady samples), hopper_level,
+/// hopper_level_min (full mode: the hopper's powder level over the steady samples, fraction of its height).
+/// residence_time_* are NaN (null in JSON, empty in CSV) when nothing was discharged.
 RunRecord make_run_record(const ConveyorCase& c, const ConveyorResult& r);
 
 }  // namespace auger::dem

@@ -11,7 +11,8 @@
 // Fluxes (n = speed in rev/s, k = cells per pitch, M_cell = rho_b A dx the cell's full-fill mass):
 //   forward   F_i = eta(phi_i, n) * n * k * m_i, eta = eta0 (1 - c_phi phi) R(Fr)   [bulk moves p*eta per rev]
 //   back-flow B_i (cell i+1 -> i) = kappa_b * n * k * m_{i+1}  (+ constant clearance leak, option)
-//   intake    q_i = (phi_max M_cell - m_i) / tau_in in feed cells (negative: spill back to the hopper)
+//   intake    q_i = (phi_max M_cell - m_i) / tau_in(n) in feed cells (negative: spill back to the hopper),
+//             tau_in(n) = tau_in (n_ref / n)^beta
 // Volumetric efficiency after Roberts, Powder Technol. 104 (1999) 56-67: eta = tan(lambda)/(tan(lambda)+tan(alpha)).
 #include <string>
 #include <vector>
@@ -66,7 +67,10 @@ struct ReducedModelParameters {
   double volumetric_efficiency = 0.933;  ///< eta0: axial bulk advance per revolution / pitch at low fill (Roberts)
   double fill_efficiency_slope = 0.0;    ///< c_phi: eta falls linearly with fill, eta = eta0 (1 - c_phi phi)
   double max_fill = 1.0;                 ///< phi_max: fill the feed cells tend to, fraction of the flight volume
-  double intake_time_constant_s = 0.05;  ///< tau_in: time for a feed cell to fill from the hopper
+  double intake_time_constant_s = 0.05;  ///< tau_in: time for a feed cell to fill from the hopper (at n_ref)
+  /// beta: tau_in(n) = tau_in (n_ref / n)^beta. 0: a filling time in seconds whatever the speed; 1: a fixed number
+  /// of revolutions (the flights sweep the powder under the hopper into the pitch). In [0, 2].
+  double intake_speed_exponent = 0.0;
   double backflow_coefficient = 0.0;     ///< kappa_b: fraction of a cell's holdup slipping back per cell passage
   /// s_eta: speed dependence of the efficiency, eta0(n) = eta0 + s_eta (n / n_ref - 1) (a calibrated closure's
   /// speed term; 0 = speed-independent). Must keep eta0(n) > 0 at every speed used.
@@ -154,6 +158,7 @@ class CompartmentModel final : public ParametricOdeOperator {
   struct Rates {
     double speed_rpm, rev_per_s, froude, cell_capacity_kg, fill_target_kg, forward_rate_per_s, backflow_rate_per_s;
     double base_efficiency;  ///< eta0(n), before fill slope and roll-off
+    double intake_time_constant_s;  ///< tau_in(n) = tau_in (n_ref / n)^beta
   };
   Rates rates_at(double speed_rpm) const;
   /// Cell-holdup part of the right-hand side at a fixed speed (sizes: N); jacobian_cells is N x N.
