@@ -93,6 +93,8 @@ const CommandRegistrar reg(12, [](CLI::App& app) {
     opt.distribution = mpi.get();
     const std::string prefix = mpi ? "[rank " + std::to_string(rank) + "/" + std::to_string(mpi->size()) + "] " : "";
     opt.progress = [prefix](const std::string& s) { progress(prefix + s); };
+    PrefixedProgressSink rank_stages(&progress_sink(), prefix.empty() ? "" : prefix.substr(0, prefix.size() - 1));
+    opt.progress_sink = mpi ? static_cast<ProgressSink*>(&rank_stages) : &progress_sink();
     auto evaluator = pipeline::make_evaluator(card);
     std::unique_ptr<pipeline::Evaluator> killer;
     // Fault injection for the resume test: AUGER_FAULT_EXIT_RANK=R AUGER_FAULT_EXIT_AFTER=N makes rank R exit

@@ -1,5 +1,6 @@
 // `auger dem run|sweep|density`: the screw-conveyor DEM experiment from a case card, a speed sweep, and the
 // bulk-density calibration.
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <sstream>
@@ -10,11 +11,50 @@
 #include "auger/core/speed_list.hpp"
 #include "auger/core/text.hpp"
 #include "auger/pipeline/dem_case.hpp"
+#include "auger/pipeline/dem_cost.hpp"
 #include "command.hpp"
 
 namespace auger::cli {
 
 namespace {
+
+/// The cost estimate's options, shared by `dem run` and `dem sweep`.
+struct CostCliOptions {
+  bool force = false;
+  std::size_t max_spheres = pipeline::DemCostLimits{}.max_spheres;
+  double particle_steps_per_cpu_s = 0.0;  // 0: the figure of record (docs/benchmarks.md)
+};
+
+void add_cost_options(CLI::App* cmd, CostCliOptions& o) {
+  cmd->add_flag("--force", o.force, "run even when the cost estimate is above --max-spheres or the machine's memory");
+  cmd->add_option("--max-spheres", o.max_spheres,
+                  "refuse a run whose estimated sphere count is above this (unless --force)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  cmd->add_option("--particle-steps-per-cpu-s", o.particle_steps_per_cpu_s,
+                  "throughput behind the CPU-time estimate (default: the conveyor slice's figure in "
+                  "docs/benchmarks.md)")
+      ->check(CLI::PositiveNumber);
+}
+
+/// The estimate of case `c`; refused (InputError) above a limit unless --force.
+pipeline::DemCostEstimate estimate_cost(const pipeline::DemCase& c, const CostCliOptions& o, const std::string& where,
+                                        bool check, double parallel_runs = 1.0) {
+  pipeline::DemCostModel model;
+  if (o.particle_steps_per_cpu_s > 0.0) {
+    model.particle_steps_per_cpu_s = o.particle_steps_per_cpu_s;
+    model.throughput_source = "--particle-steps-per-cpu-s";
+  }
+  pipeline::DemCostEstimate e = pipeline::estimate_dem_cost(c, model);
+  if (check && !o.force) {
+    pipeline::DemCostEstimate together = e;  // parallel runs share the machine's memory
+    together.memory_bytes *= parallel_runs;
+    pipeline::DemCostLimits limits;
+    limits.max_spheres = o.max_spheres;
+    pipeline::check_dem_cost(together, limits, where);
+  }
+  return e;
+}
 
 struct DemRunCliOptions {
   std::string card;
@@ -27,6 +67,8 @@ struct DemRunCliOptions {
   int checkpoint_every = 0;
   std::string resume;
   int threads = 0;
+  CostCliOptions cost;
+  bool estimate_only = false;
 };
 
 struct DemSweepCliOptions {
@@ -38,6 +80,7 @@ struct DemSweepCliOptions {
   std::vector<std::string> sets;
   std::string out;
   std::string format = "text";
+  CostCliOptions cost;
 };
 
 pipeline::CardOverrides parse_sets(const std::vector<std::string>& sets) {
@@ -63,6 +106,14 @@ std::string fmt(double v) {  // five significant digits for the human-readable s
 
 void run_dem(const DemRunCliOptions& o) {
   const pipeline::DemCase c = pipeline::load_dem_case(o.card, parse_sets(o.sets));
+  const pipeline::DemCostEstimate cost = estimate_cost(c, o.cost, "dem run " + o.card, !o.estimate_only);
+  if (o.estimate_only) {
+    OutputOptions out;
+    out.format = o.format;
+    emit(out, pipeline::dem_cost_text(cost) + "\n", pipeline::dem_cost_json(cost));
+    return;
+  }
+  progress("dem run: " + pipeline::dem_cost_text(cost));
   pipeline::DemRunOptions opts;
   if (o.has_rpm) opts.rpm = o.rpm;
   opts.out_dir = o.out;
@@ -71,6 +122,7 @@ void run_dem(const DemRunCliOptions& o) {
   opts.resume_dir = o.resume;
   opts.threads = o.threads;
   opts.progress = [](const std::string& line) { progress("dem run: " + line); };
+  opts.progress_sink = &progress_sink();
   const auto outcome = pipeline::run_dem_case(c, opts);
   const auto& r = outcome.result;
   const io::Json j = pipeline::run_record_json(outcome.record, r);
@@ -111,12 +163,16 @@ void run_dem(const DemRunCliOptions& o) {
 void run_sweep(const DemSweepCliOptions& o) {
   const pipeline::DemCase c = pipeline::load_dem_case(o.card, parse_sets(o.sets));
   const std::vector<double> rpms = parse_speed_list_rpm(o.rpms);
+  const double parallel = static_cast<double>(std::min<std::size_t>(static_cast<std::size_t>(o.jobs), rpms.size()));
+  const pipeline::DemCostEstimate cost = estimate_cost(c, o.cost, "dem sweep " + o.card, true, parallel);
+  progress("dem sweep: per run at the card's duration, " + pipeline::dem_cost_text(cost));
   pipeline::DemSweepOptions opts;
   opts.out_dir = o.out;
   opts.jobs = o.jobs;
   opts.threads_per_run = o.threads;
   opts.revolutions = o.revolutions;
   opts.progress = [](const std::string& line) { progress("dem sweep: " + line); };
+  opts.progress_sink = &progress_sink();
   const pipeline::DemSweepResult sweep = pipeline::run_dem_sweep(c, rpms, opts);
   std::ostringstream t;
   t << "Speed sweep of " << c.name << " (" << rpms.size() << " speeds, " << sweep.jobs << " parallel runs, "
@@ -143,6 +199,7 @@ void run_density(const DemDensityCliOptions& o) {
   opts.relative_tolerance = o.tolerance > 0.0 ? o.tolerance : c.density_tolerance;
   opts.seeds = o.seeds > 0 ? o.seeds : c.density_seeds;
   opts.progress = [](const std::string& line) { progress("dem density: " + line); };
+  opts.progress_sink = &progress_sink();
   const auto r = dem::search_particle_density(c.density, opts);
   std::ostringstream t;
   t << "Particle density " << fmt(r.particle_density_kg_m3) << " +- " << fmt(r.standard_error_kg_m3)
@@ -185,6 +242,9 @@ const CommandRegistrar reg(60, [](CLI::App& app) {
                     "OpenMP threads of the run (default 0: OMP_NUM_THREADS if set, else every core; the result does "
                     "not depend on it)")
         ->check(CLI::Range(0, 4096));
+    cmd->add_flag("--estimate", o->estimate_only,
+                  "print the cost estimate (spheres, memory, steps, CPU time) and exit without running");
+    add_cost_options(cmd, o->cost);
     cmd->callback([o] {
       if (o->vtk_every > 0 && o->out.empty()) {
         throw InputError("--vtk-every", "VTK frames need an output directory", "add --out DIR");
@@ -214,6 +274,7 @@ const CommandRegistrar reg(60, [](CLI::App& app) {
                     "of one-revolution batches at every speed; default: the card's run.duration_s)")
         ->check(CLI::PositiveNumber);
     cmd->add_option("--set", o->sets, "KEY=VALUE card override for every run (repeatable)");
+    add_cost_options(cmd, o->cost);
     cmd->add_option("--out", o->out, "output directory: sweep.csv, sweep.json, mass_flow_vs_speed.png, rpm_*/")
         ->required();
     cmd->add_option("--format", o->format, "text or json on standard output")

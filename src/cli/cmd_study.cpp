@@ -76,6 +76,7 @@ const CommandRegistrar reg(10, [](CLI::App& app) {
     opt.vtk_every = o->vtk_every;
     opt.charts = !o->no_charts;
     opt.progress = [](const std::string& s) { progress(s); };
+    opt.progress_sink = &progress_sink();
     const auto r = pipeline::run_calibration_study(opt);
     io::Json j = io::Json::parse(io::read_file(std::filesystem::path(o->out) / "summary.json"));
     j["report"] = (std::filesystem::path(o->out) / "summary.md").string();

@@ -1,8 +1,12 @@
 #include "command.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <cstdlib>
 #include <iostream>
 #include <map>
+#include <memory>
 
 #include "auger/core/error.hpp"
 #include "auger/core/text.hpp"
@@ -46,7 +50,36 @@ void emit(const OutputOptions& opts, const std::string& text, const io::Json& js
   }
 }
 
-void progress(const std::string& line) { std::cerr << "auger: " << line << "\n"; }
+namespace {
+class SilentProgress : public ProgressSink {
+ public:
+  void report(const ProgressReport&) override {}
+  void message(const std::string& line) override { std::cerr << line << '\n'; }
+};
+
+std::unique_ptr<ProgressSink> make_progress_sink() {
+  const char* env = std::getenv("AUGER_PROGRESS");
+  const std::string choice = env != nullptr ? env : "";
+  if (choice == "none") return std::make_unique<SilentProgress>();
+  if (choice == "plain") return std::make_unique<PlainProgressRenderer>(std::cerr);
+  if (choice == "terminal" || (choice.empty() && ::isatty(STDERR_FILENO) == 1)) {
+    return std::make_unique<TerminalProgressRenderer>(std::cerr);
+  }
+  if (!choice.empty()) {
+    throw InputError("AUGER_PROGRESS", "'" + choice + "' is not a progress style",
+                     "set AUGER_PROGRESS to plain, terminal or none (or unset it: a bar on a terminal, plain "
+                     "lines otherwise)");
+  }
+  return std::make_unique<PlainProgressRenderer>(std::cerr);
+}
+}  // namespace
+
+ProgressSink& progress_sink() {
+  static const std::unique_ptr<ProgressSink> sink = make_progress_sink();
+  return *sink;
+}
+
+void progress(const std::string& line) { progress_sink().message("auger: " + line); }
 
 std::vector<std::string> split_list(const std::string& s) { return split(s, ','); }
 

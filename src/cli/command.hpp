@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "auger/core/progress.hpp"
 #include "auger/io/json.hpp"
 
 namespace auger::cli {
@@ -29,7 +30,11 @@ void add_output_options(CLI::App* cmd, OutputOptions& opts);
 /// Writes `json` (format json) or `text` (format text) to --out (atomically) or stdout.
 void emit(const OutputOptions& opts, const std::string& text, const io::Json& json);
 
-/// Progress lines go to standard error so that standard output stays machine-readable.
+/// The process's progress renderer on standard error (so that standard output stays machine-readable): a bar
+/// per stage redrawn in place when standard error is a terminal, plain `progress stage=...` lines otherwise;
+/// AUGER_PROGRESS=plain|terminal|none chooses one explicitly.
+ProgressSink& progress_sink();
+/// A progress message ("auger: " + line) through progress_sink().
 void progress(const std::string& line);
 
 /// Splits "A,B,C" into names (trimmed, empty entries dropped).

@@ -11,6 +11,7 @@
 
 #include "auger/core/error.hpp"
 #include "auger/core/math.hpp"
+#include "auger/core/progress.hpp"
 #include "auger/dem/conveyor_walls.hpp"
 #include "auger/dem/insertion.hpp"
 #include "auger/dem/simulation.hpp"
@@ -47,7 +48,8 @@ double sphere_fraction_below(double centre_z_m, double radius_m, double plane_z_
 }
 
 BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_density_kg_m3, std::uint64_t seed,
-                                      const FillTestProgress& progress, double progress_interval_s) {
+                                      const FillTestProgress& progress, double progress_interval_s,
+                                      ProgressSink* stages) {
   check_case(c);
   if (!(particle_density_kg_m3 > 0.0) || !std::isfinite(particle_density_kg_m3)) {
     throw InputError("fill-and-scrape", "particle density " + format_value(particle_density_kg_m3) + " kg/m^3",
@@ -94,7 +96,9 @@ BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_
   pour.accept = [R](const Vec3& centre, double radius) { return std::hypot(centre.x, centre.y) <= R - radius; };
   BulkDensityResult result;
   result.particle_density_kg_m3 = particle_density_kg_m3;
+  ProgressStage fill_stage(stages, "fill", "spheres", static_cast<double>(count));
   result.poured = insert_random_spheres(sim, pour);
+  fill_stage.finish_at(static_cast<double>(result.poured));
   if (result.poured < count) {
     throw ModelError("fill-and-scrape: only " + std::to_string(result.poured) + " of " + std::to_string(count) +
                      " spheres fit in the pour column; lower fill.pour_solid_fraction");
@@ -115,16 +119,21 @@ BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_
   using clock = std::chrono::steady_clock;
   auto last_report = clock::now();
   // Settle: at least the free-fall time of the column, then until the kinetic energy per sphere is small.
+  ProgressStage settle_stage(stages, "settle", "s", c.settle_time_max_s, sim.time_s());
   while (sim.time_s() < c.settle_time_max_s) {
     sim.run_steps(steps_per_check);
     const double energy_per_sphere = sim.kinetic_energy_j() / static_cast<double>(result.poured);
     if (sim.time_s() > 1.5 * fall_time && energy_per_sphere < stop_energy_j) break;
-    if (progress && std::chrono::duration<double>(clock::now() - last_report).count() >= progress_interval_s) {
+    settle_stage.update(sim.time_s(), "kinetic energy per sphere " + format_value(energy_per_sphere) +
+                                          " J, stops below " + format_value(stop_energy_j) + " J");
+    if (!settle_stage.active() && progress &&
+        std::chrono::duration<double>(clock::now() - last_report).count() >= progress_interval_s) {
       last_report = clock::now();
       progress("settling: t = " + format_value(sim.time_s()) + " s, kinetic energy per sphere " +
                format_value(energy_per_sphere) + " J (settled below " + format_value(stop_energy_j) + " J)");
     }
   }
+  settle_stage.finish_at(sim.time_s(), "settled");
   if (progress) progress("settled at t = " + format_value(sim.time_s()) + " s; scraping the rim");
   // Scrape: remove the collar, sweep a blade from one side of the rim to the other, level with the rim.
   collar_wall->set_enabled(false);
@@ -342,8 +351,10 @@ DensitySearchResult search_particle_density(const BulkDensityCase& c, const Dens
     return [&o, label](const std::string& line) { o.progress(label + ": " + line); };
   };
   auto fill_test = [&](double rho_p) {
-    const BulkDensityResult t = run_fill_and_scrape(c, rho_p, c.seed,
-                                                    within_test("fill test " + std::to_string(r.evaluations + 1)));
+    const std::string label = "fill test " + std::to_string(r.evaluations + 1);
+    PrefixedProgressSink stages(o.progress_sink, label);
+    const BulkDensityResult t = run_fill_and_scrape(c, rho_p, c.seed, within_test(label), 10.0,
+                                                    o.progress_sink != nullptr ? &stages : nullptr);
     ++r.evaluations;
     if (o.progress) {
       o.progress("fill test " + std::to_string(r.evaluations) + ": particle density " + format_value(rho_p) +
@@ -378,8 +389,11 @@ DensitySearchResult search_particle_density(const BulkDensityCase& c, const Dens
   // Uncertainty: repeat at the result with other seeds (the packing varies from pour to pour).
   std::vector<double> phi{r.bulk_density_kg_m3 / best};
   for (int s = 1; s < o.seeds; ++s) {
+    const std::string label = "repeat " + std::to_string(s);
+    PrefixedProgressSink stages(o.progress_sink, label);
     const BulkDensityResult t = run_fill_and_scrape(c, best, c.seed + 7919u * static_cast<std::uint64_t>(s),
-                                                    within_test("repeat " + std::to_string(s)));
+                                                    within_test(label), 10.0,
+                                                    o.progress_sink != nullptr ? &stages : nullptr);
     phi.push_back(t.packing_fraction);
     if (o.progress) {
       o.progress("repeat " + std::to_string(s) + ": bulk " + format_value(t.bulk_density_kg_m3) + " kg/m^3 (phi " +

@@ -21,6 +21,7 @@
 
 #include "auger/core/atomic_file.hpp"
 #include "auger/core/error.hpp"
+#include "auger/core/progress.hpp"
 #include "auger/dem/conveyor_walls.hpp"
 #include "auger/dem/insertion.hpp"
 #include "auger/dem/sensors.hpp"
@@ -379,6 +380,27 @@ OverlapStatistics conveyor_overlaps(const ParticleArrays& p, const std::vector<u
   return out;
 }
 
+namespace {
+double mean_sphere_mass_kg(const ConveyorCase& c) {
+  return c.particles.material.density_kg_m3 * 4.0 / 3.0 * pi * mean_cube_radius(c.particles);
+}
+double free_volume_per_pitch_m3(const ConveyorCase& c) {
+  return HelicoidScrew(conveyor_screw_geometry(c), conveyor_signed_speed_rpm(c)).free_volume_per_pitch_m3();
+}
+}  // namespace
+
+std::size_t periodic_fill_sphere_count(const ConveyorCase& c) {
+  const double target_mass = c.fill_level * free_volume_per_pitch_m3(c) * c.periodic_pitches * c.bulk_density_kg_m3;
+  return static_cast<std::size_t>(std::llround(target_mass / mean_sphere_mass_kg(c)));
+}
+
+std::size_t full_conveyor_sphere_capacity(const ConveyorCase& c) {
+  const double tube_m3 = free_volume_per_pitch_m3(c) * (c.tube_end_m - c.tube_start_m) / lead(c);
+  const double hopper_m3 = c.hopper.width_m * c.feed_length_m * c.hopper.height_m;
+  return static_cast<std::size_t>(
+      std::llround((tube_m3 + hopper_m3) * c.bulk_density_kg_m3 / mean_sphere_mass_kg(c)));
+}
+
 ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& observer, const ConveyorRunControl& control) {
   validate_conveyor_case(c);
   if (control.threads > 0) omp_set_num_threads(control.threads);
@@ -481,7 +503,6 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   CrossingCounter backflow_sensor({backflow_x, 0, 0}, axis, periodic ? periodic_length(c) : 0.0, clearance);
 
   std::mt19937_64 rng(c.seed);
-  const double mean_particle_mass = c.particles.material.density_kg_m3 * 4.0 / 3.0 * pi * mean_cube_radius(c.particles);
 
   auto register_insert = [&](std::uint32_t id, double mass) {
     grow(id);
@@ -494,8 +515,8 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
 
   // --- initial fill (periodic) ----------------------------------------------------------------------------------
   if (periodic && !resuming) {
-    const double target_mass = c.fill_level * free_volume_per_pitch * c.periodic_pitches * c.bulk_density_kg_m3;
-    const auto target_count = static_cast<std::size_t>(std::llround(target_mass / mean_particle_mass));
+    const std::size_t target_count = periodic_fill_sphere_count(c);
+    ProgressStage fill_progress(control.progress, "fill", "spheres", static_cast<double>(target_count));
     const double r_shaft = 0.5 * c.screw.shaft_diameter_m;
     constexpr int kPlacementRounds = 30;
     for (int round = 0; round < kPlacementRounds && sim.particles().size() < target_count; ++round) {
@@ -522,10 +543,13 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       if (sim.particles().size() == before && round > 0) break;
       if (sim.particles().size() == 0) break;
       if (sim.particles().size() < target_count) {  // let the spheres settle, then fill the space above them
+        fill_progress.update(static_cast<double>(sim.particles().size()),
+                             "round " + std::to_string(round + 1) + ", settling 0.03 s");
         sim.initialize();
         sim.run_steps(static_cast<std::size_t>(std::ceil(0.03 / sim.time_step_s())));
       }
     }
+    fill_progress.finish_at(static_cast<double>(sim.particles().size()));
     if (sim.particles().size() == 0) {
       throw InputError("conveyor case: periodic.fill_level", "no particle fits in the periodic slice",
                        "use smaller particles or a larger fill level");
@@ -974,9 +998,15 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   }
 
   const double exit_x = removal_x(c), exit_z = removal_z(c);
+  ProgressStage run_progress(control.progress, "run", "s", c.duration_s, sim.time_s() - t0);
+  std::string run_detail;  // the last window's figures
+  constexpr std::size_t kProgressEverySteps = 32;  // the renderers throttle by wall time; this bounds the calls
   while (sim.time_s() < t_end - 1e-12) {
     sim.step();
     ++result.steps;
+    if (run_progress.active() && result.steps % kProgressEverySteps == 0) {
+      run_progress.update(sim.time_s() - t0, run_detail);
+    }
     const double dt = sim.time_step_s();
     const auto& p = sim.particles();
     if (!periodic) {
@@ -1024,6 +1054,12 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       s.mean_overlap_ratio = overlaps.mean_ratio;
       s.max_overlap_ratio = overlaps.max_ratio;
       result.samples.push_back(s);
+      if (run_progress.active()) {
+        char detail[128];
+        std::snprintf(detail, sizeof detail, "mass flow %.4g kg/s, fill ratio %.3g, %lld spheres", s.mass_flow_kg_s,
+                      s.fill_ratio, static_cast<long long>(s.particle_count));
+        run_detail = detail;
+      }
       window_start = sim.time_s();
       window_flow = window_torque = window_time = 0.0;
       next_window += sample_interval;
@@ -1057,6 +1093,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     }
   }
   if (sim.time_s() > last_output_time) output();
+  run_progress.finish(run_detail);
 
   // --- steady state ----------------------------------------------------------------------------------------------
   std::vector<double> flow, times;

@@ -158,6 +158,7 @@ CampaignOutcome run_campaign(const CampaignCard& card, Evaluator& evaluator, con
   ro.cache_dir = options.cache_dir.empty() ? options.out_dir / "cache" : options.cache_dir;
   ro.jobs = options.jobs;
   ro.progress = options.progress;
+  ro.progress_sink = options.progress_sink;
   ro.distribution = options.distribution;
   Runner runner(evaluator, ro);
   CampaignOutcome out;

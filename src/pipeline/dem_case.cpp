@@ -16,6 +16,7 @@
 #include "auger/core/atomic_file.hpp"
 #include "auger/core/error.hpp"
 #include "auger/core/math.hpp"
+#include "auger/core/progress.hpp"
 #include "auger/core/text.hpp"
 #include "auger/dem/contact/registry.hpp"
 #include "auger/io/atomic_file.hpp"
@@ -563,6 +564,7 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
   if (files) control.checkpoint_dir = (options.out_dir / "checkpoint").string();
   control.resume_dir = options.resume_dir.string();
   control.stop_after_checkpoints = options.stop_after_checkpoints;
+  control.progress = options.progress_sink;
   std::filesystem::path staging;
   if (files) {
     io::ensure_writable_directory(options.out_dir);
@@ -584,17 +586,6 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
     }
     dem::ConveyorObserver obs;
     obs.on_output = [&](const dem::ConveyorFrame& f) {
-      if (options.progress) {
-        char buffer[160];
-        if (f.last_sample != nullptr) {
-          std::snprintf(buffer, sizeof buffer, "t = %.4g s of %.4g s, mass flow %.4g kg/s, fill ratio %.3g",
-                        f.time_s - f.run_start_s, cc.duration_s, f.last_sample->mass_flow_kg_s, f.last_sample->fill_ratio);
-        } else {
-          std::snprintf(buffer, sizeof buffer, "t = %.4g s of %.4g s", f.time_s - f.run_start_s, cc.duration_s);
-        }
-        const std::string line = buffer;
-        options.progress(line);
-      }
       if (!files || options.vtk_every <= 0 || f.index % static_cast<std::size_t>(options.vtk_every) != 0) return;
       char stem[32];  // numbered by output step, so a resumed run continues the series
       std::snprintf(stem, sizeof stem, "%05zu", f.index / static_cast<std::size_t>(options.vtk_every));
@@ -727,6 +718,8 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
     options.progress(line);
   };
   const auto sweep_start = std::chrono::steady_clock::now();
+  ProgressStage speeds_stage(options.progress_sink, "speeds", "runs", static_cast<double>(rpms.size()));
+  std::size_t finished = 0;
   auto worker = [&]() {
     for (std::size_t k = next++; k < rpms.size(); k = next++) {
       const std::string label = io::format_double(rpms[k]) + " r/min";
@@ -734,6 +727,8 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
       ro.threads = threads_per_run;
       if (!options.out_dir.empty()) ro.out_dir = options.out_dir / ("rpm_" + io::format_double(rpms[k]));
       ro.progress = [&, label](const std::string& line) { say(label + ": " + line); };
+      PrefixedProgressSink run_stages(options.progress_sink, label);
+      if (options.progress_sink != nullptr) ro.progress_sink = &run_stages;
       say(label + ": started");
       const auto start = std::chrono::steady_clock::now();
       try {
@@ -749,6 +744,8 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
       std::snprintf(line, sizeof line, "done in %.3g s: mass flow %.4g +- %.3g kg/s", wall[k],
                     outcomes[k].result.mass_flow_kg_s, outcomes[k].result.mass_flow_ci_kg_s);
       say(label + ": " + line);
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      speeds_stage.update(static_cast<double>(++finished), label + " done");
     }
   };
   std::vector<std::thread> pool;
@@ -758,6 +755,7 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
   for (const auto& e : errors) {
     if (e) std::rethrow_exception(e);
   }
+  speeds_stage.finish();
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - sweep_start).count();
   for (std::size_t k = 0; k < rpms.size(); ++k) {
     const auto& r = outcomes[k].result;

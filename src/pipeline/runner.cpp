@@ -243,6 +243,7 @@ std::vector<RunRecord> Runner::run_indices(const std::vector<EvaluationInput>& i
   double computed_seconds = 0;
   const int rank = options_.distribution ? options_.distribution->rank() : 0;
   LocalExecutor exec(options_.jobs);
+  ProgressStage points(options_.progress_sink, stage, "points", static_cast<double>(indices.size()));
   exec.for_each(indices.size(), [&](std::size_t k) {
     const std::size_t i = indices[k];
     const auto t0 = std::chrono::steady_clock::now();
@@ -262,12 +263,18 @@ std::vector<RunRecord> Runner::run_indices(const std::vector<EvaluationInput>& i
       ++computed;
       computed_seconds += secs;
     }
-    if (options_.progress) {
+    std::ostringstream what;  // this point's outcome
+    what << "point " << i + 1 << " ";
+    if (rec.cached) what << "cached";
+    else if (rec.result.ok()) what << "done in " << format_seconds(secs) << (rec.attempts > 1 ? " after a retry" : "");
+    else what << "FAILED after " << rec.attempts << " attempts: " << (rec.attempt_errors.empty() ? rec.result.reason : rec.attempt_errors.back());
+    if (points.active()) {
+      if (rec.cached) points.skip(1.0, what.str());
+      else points.update(static_cast<double>(done), what.str());
+      if (!rec.result.ok() && options_.progress) options_.progress(stage + ": " + what.str());
+    } else if (options_.progress) {
       std::ostringstream line;
-      line << stage << ": run " << done << "/" << indices.size() << " (point " << i + 1 << ") ";
-      if (rec.cached) line << "cached";
-      else if (rec.result.ok()) line << "done in " << format_seconds(secs) << (rec.attempts > 1 ? " after a retry" : "");
-      else line << "FAILED after " << rec.attempts << " attempts: " << (rec.attempt_errors.empty() ? rec.result.reason : rec.attempt_errors.back());
+      line << stage << ": run " << done << "/" << indices.size() << " (" << what.str() << ")";
       if (computed > 0 && done < indices.size()) {
         const double per_run = computed_seconds / static_cast<double>(computed);
         const double left = per_run * static_cast<double>(indices.size() - done) / static_cast<double>(exec.workers());
@@ -277,6 +284,7 @@ std::vector<RunRecord> Runner::run_indices(const std::vector<EvaluationInput>& i
     }
     out[k] = std::move(rec);
   });
+  points.finish();
   return out;
 }
 

@@ -700,6 +700,8 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   dso.relative_tolerance = base_case.density_tolerance;
   dso.seeds = base_case.density_seeds;
   dso.progress = [&](const std::string& s) { say("bulk density: " + s); };
+  PrefixedProgressSink density_stages(options.progress_sink, "bulk density");
+  if (options.progress_sink != nullptr) dso.progress_sink = &density_stages;
   const auto dens = dem::search_particle_density(base_case.density, dso);
   out.particle_density_kg_m3 = dens.particle_density_kg_m3;
   {
@@ -747,6 +749,7 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   co.jobs = options.jobs;
   co.charts = charts;
   co.progress = [&](const std::string& s) { say(s); };
+  co.progress_sink = options.progress_sink;
   const CampaignOutcome camp = run_campaign(card, *evaluator, co);
   for (const auto& f : camp.files) out.files.push_back("campaign/" + f);
   for (std::size_t i = 0; i < camp.rs_factors.size(); ++i) out.optimum[camp.rs_factors[i].name] = camp.optimum.actual(static_cast<Eigen::Index>(i));
@@ -803,6 +806,8 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   vro.out_dir = options.out_dir / "verification";
   vro.vtk_every = options.vtk_every;
   vro.progress = [&](const std::string& s) { say("verification: " + s); };
+  PrefixedProgressSink verification_stages(options.progress_sink, "verification");
+  if (options.progress_sink != nullptr) vro.progress_sink = &verification_stages;
   const DemRunOutcome vrun = run_dem_case(vcase, vro);
   for (const auto& f : vrun.files) out.files.push_back(fs::relative(f, options.out_dir).string());
   out.dem_kg_s = vrun.result.mass_flow_kg_s;
@@ -851,6 +856,7 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
     ro.cache_dir = options.out_dir / "cache";
     ro.jobs = options.jobs;
     ro.progress = [&](const std::string& s) { say(s); };
+    ro.progress_sink = options.progress_sink;
     Runner runner(dem_ev, ro);
     // The sweep point at the verification speed is the verification run itself (same case, parameters and speed):
     // one DEM run fewer.

@@ -18,6 +18,10 @@
 #include "auger/dem/contact_model.hpp"
 #include "auger/dem/conveyor.hpp"
 
+namespace auger {
+class ProgressSink;  // auger/core/progress.hpp
+}
+
 namespace auger::dem {
 
 struct BulkDensityCase {
@@ -57,9 +61,13 @@ double sphere_fraction_below(double centre_z_m, double radius_m, double plane_z_
 using FillTestProgress = std::function<void(const std::string&)>;
 
 /// One fill-and-scrape test at the given particle density (overrides the case's material density) and seed.
-/// `progress` (optional) receives the phase lines described at FillTestProgress; it does not change the result.
+/// `progress` (optional) receives the phase lines described at FillTestProgress; `stages` (optional) the stages
+/// "fill" (spheres poured) and "settle" (simulated seconds up to settle_time_max_s, the upper bound: settling
+/// usually stops earlier, when the kinetic energy has dropped; the detail shows it against the stop level), in
+/// which case the interval lines are left out. Neither changes the result.
 BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_density_kg_m3, std::uint64_t seed,
-                                      const FillTestProgress& progress = {}, double progress_interval_s = 10.0);
+                                      const FillTestProgress& progress = {}, double progress_interval_s = 10.0,
+                                      ProgressSink* stages = nullptr);
 
 struct DensitySearchOptions {
   double target_bulk_density_kg_m3 = 500.13;
@@ -67,6 +75,7 @@ struct DensitySearchOptions {
   int seeds = 3;                      ///< repeated tests at the result for the uncertainty (>= 2)
   int max_evaluations = 12;           ///< fill tests of the search (the repeats at the result come on top)
   std::function<void(const std::string&)> progress;
+  ProgressSink* progress_sink = nullptr;  ///< every fill test's stages, as "fill test N: settle" (may be null)
   /// Pour-to-pour standard deviation of the bulk density [kg/m³] when known (e.g. from an earlier search's
   /// repeats); 0: estimated from the search's own fill tests (see find_particle_density_root).
   double noise_sd_kg_m3 = 0.0;

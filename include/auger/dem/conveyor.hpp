@@ -30,6 +30,10 @@
 #include "auger/dem/helicoid.hpp"
 #include "auger/dem/particles.hpp"
 
+namespace auger {
+class ProgressSink;  // auger/core/progress.hpp
+}
+
 namespace auger::dem {
 
 class ShellCylinderWall;  // auger/dem/conveyor_walls.hpp
@@ -194,6 +198,9 @@ struct ConveyorRunControl {
   std::string checkpoint_dir;
   std::string resume_dir;                  ///< continue from the checkpoint in this directory (same case)
   std::size_t stop_after_checkpoints = 0;  ///< tests: stop after writing this many checkpoints (0: never)
+  /// Stages "fill" (periodic: spheres placed, settling between rounds) and "run" (simulated seconds of
+  /// run.duration_s, the last window's mass flow and sphere count as detail); null: no reports.
+  ProgressSink* progress = nullptr;
 };
 
 /// Validates the case (throws InputError naming the key and value).
@@ -206,6 +213,12 @@ double conveyor_signed_speed_rpm(const ConveyorCase& c);
 TriangleMesh conveyor_static_mesh(const ConveyorCase& c);
 /// ρ_b · π/4 (D² − d²) · pitch · |n| [kg/s].
 double plug_flow_bound_kg_s(const ConveyorCase& c);
+/// Spheres the periodic fill aims at (the count run_conveyor places): fill_level · ρ_b · free volume of the
+/// pitches / mean sphere mass, rounded.
+std::size_t periodic_fill_sphere_count(const ConveyorCase& c);
+/// Spheres of a full conveyor with its tube (free volume between the flights over [tube_start, tube_end]) and its
+/// hopper column (width · feed length · height) full at the bulk density: an upper bound of what the run holds.
+std::size_t full_conveyor_sphere_capacity(const ConveyorCase& c);
 
 /// Runs the case. Throws InputError (bad case), ModelError (mass balance), NumericalError (unstable step),
 /// IoError (checkpoint files).

@@ -96,6 +96,7 @@ struct CampaignOptions {
   int jobs = 1;
   bool charts = true;
   std::function<void(const std::string&)> progress;
+  ProgressSink* progress_sink = nullptr;  ///< each stage's points (RunnerOptions::progress_sink); may be null
   Distribution* distribution = nullptr;  ///< MPI ranks (mpi_executor.hpp); null: local
 };
 

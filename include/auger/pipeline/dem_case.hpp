@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "auger/core/progress.hpp"
 #include "auger/dem/bulk_density.hpp"
 #include "auger/dem/conveyor.hpp"
 #include "auger/dem/run_record.hpp"
@@ -68,7 +69,8 @@ struct DemRunOptions {
   std::filesystem::path resume_dir;     ///< continue from the checkpoint in this directory (empty: fresh run)
   int threads = 0;                      ///< OpenMP threads of the run (0: default)
   std::size_t stop_after_checkpoints = 0;  ///< tests: stop after this many checkpoints (no files but them)
-  std::function<void(const std::string&)> progress;
+  std::function<void(const std::string&)> progress;  ///< messages (may be empty)
+  ProgressSink* progress_sink = nullptr;  ///< the run's stages "fill" and "run" (dem::ConveyorRunControl::progress)
 };
 
 struct DemRunOutcome {
@@ -93,6 +95,8 @@ struct DemSweepOptions {
   /// card's run.duration_s for every speed.
   double revolutions = 0.0;
   std::function<void(const std::string&)> progress;
+  /// Stage "speeds" (runs finished) and each run's stages as "rpm N: run" (may be null).
+  ProgressSink* progress_sink = nullptr;
 };
 
 struct DemSweepRow {

@@ -30,6 +30,7 @@
 #include <string>
 #include <vector>
 
+#include "auger/core/progress.hpp"
 #include "auger/pipeline/evaluator.hpp"
 
 namespace auger::pipeline {
@@ -68,7 +69,10 @@ struct RunnerOptions {
   std::filesystem::path cache_dir;  ///< empty: no cache
   int jobs = 1;                     ///< concurrent evaluations (each may itself be multi-threaded)
   int max_attempts = 2;             ///< a failed run is retried once
-  std::function<void(const std::string&)> progress;  ///< progress lines (may be empty)
+  /// Messages (may be empty); without a progress_sink also one line per finished point with an ETA.
+  std::function<void(const std::string&)> progress;
+  /// One stage per run() call, named by its `stage`, in points (cached points skipped: they take no time).
+  ProgressSink* progress_sink = nullptr;
   Distribution* distribution = nullptr;  ///< null: every point runs here
 };
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "auger/core/progress.hpp"
 #include "auger/io/schema.hpp"
 
 namespace auger::pipeline {
@@ -59,6 +60,9 @@ struct CalibrationStudyOptions {
   int jobs = 1;
   bool charts = true;
   std::function<void(const std::string&)> progress;
+  /// Stages of the long steps: the bulk-density fill tests, the campaign's points, the verification run, the
+  /// sweep's points (may be null).
+  ProgressSink* progress_sink = nullptr;
 };
 
 struct CalibrationStudyOutcome {
