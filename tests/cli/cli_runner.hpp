@@ -35,8 +35,9 @@ inline std::string slurp(const std::filesystem::path& p) {
   return ss.str();
 }
 
-/// `args` is appended to the executable path as is (quote arguments with spaces yourself).
-inline CliResult run_auger(const std::string& args) {
+/// `args` is appended to the executable path as is (quote arguments with spaces yourself); `env` ("NAME=VALUE
+/// ...", may be empty) is put in front of the command.
+inline CliResult run_env_auger(const std::string& env, const std::string& args) {
   static int counter = 0;
   const auto dir = std::filesystem::temp_directory_path() / "auger_cli_runs";
   std::filesystem::create_directories(dir);
@@ -44,7 +45,8 @@ inline CliResult run_auger(const std::string& args) {
   const std::string tag = std::to_string(::getpid()) + "_" + std::to_string(++counter);
   const auto out = dir / ("out" + tag);
   const auto err = dir / ("err" + tag);
-  const std::string cmd = std::string(AUGER_BINARY_DIR) + "/auger " + args + " >" + out.string() + " 2>" + err.string();
+  const std::string cmd = (env.empty() ? "" : env + " ") + std::string(AUGER_BINARY_DIR) + "/auger " + args + " >" +
+                          out.string() + " 2>" + err.string();
   const int status = std::system(cmd.c_str());
   CliResult r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -54,5 +56,7 @@ inline CliResult run_auger(const std::string& args) {
   std::filesystem::remove(err);
   return r;
 }
+
+inline CliResult run_auger(const std::string& args) { return run_env_auger("", args); }
 
 }  // namespace auger::test

@@ -38,7 +38,10 @@ TEST(CampaignCli, DemoCardRunsAndSecondRunIsCached) {
   EXPECT_TRUE(j.at("verification_within_pi").is_boolean());
   EXPECT_LT(std::abs(j.at("verification_error_percent").get<double>()), 1.0);
   EXPECT_GT(j.at("runs").at("evaluations").get<int>(), 0);
-  EXPECT_NE(r.err.find("screening: run 13/13"), std::string::npos) << "progress lines expected on stderr";
+  // the screening stage's points with rate and ETA, plain lines on the captured (non-terminal) stderr
+  EXPECT_NE(r.err.find("progress stage=\"screening\" done=13 total=13 unit=points percent=100.0"), std::string::npos)
+      << "progress lines expected on stderr: " << r.err;
+  EXPECT_NE(r.err.find("progress stage=\"screening\" done=0 total=13 unit=points"), std::string::npos) << r.err;
   EXPECT_TRUE(fs::exists(dir / "report" / "summary.md"));
   const auto again = run_auger(args);
   ASSERT_EQ(again.exit_code, 0) << again.err;

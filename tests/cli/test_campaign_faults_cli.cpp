@@ -74,7 +74,7 @@ TEST(CampaignFaults, OutputDirectoryThatCannotBeCreatedIsRefusedBeforeWork) {
   const auto r = run_auger("campaign run " + demo + " --out " + out.string() + " --no-charts");
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("a_file"), std::string::npos) << r.err;
-  EXPECT_EQ(r.err.find("screening: run"), std::string::npos) << "no work may start: " << r.err;
+  EXPECT_EQ(r.err.find("stage=\"screening\""), std::string::npos) << "no work may start: " << r.err;
 }
 
 // Disk full, simulated by a file-size limit of 64 blocks (`ulimit -f 64`, RLIMIT_FSIZE; SIGXFSZ ignored so that

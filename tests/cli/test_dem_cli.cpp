@@ -37,8 +37,28 @@ TEST(DemCli, TinyPeriodicRunPrintsJsonAndProgress) {
   EXPECT_GT(j["columns"]["mass_flow_kg_s"].get<double>(), 0.0);
   EXPECT_TRUE(j["columns"].contains("mass_flow_ci_kg_s"));
   EXPECT_EQ(j["mass_balance"]["inserted_count"], j["mass_balance"]["in_system_count"]);
-  EXPECT_NE(r.err.find("dem run: t ="), std::string::npos);  // progress on standard error
+  // progress on standard error; not a terminal (captured to a file): plain lines, no bar redrawn with '\r'
+  EXPECT_NE(r.err.find("progress stage=\"fill\""), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("progress stage=\"run\" done=0.3 total=0.3 unit=s percent=100.0"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("dem run: estimate: 345 spheres"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
   EXPECT_TRUE(std::filesystem::exists(dir / "run.csv"));
+}
+
+TEST(DemCli, TerminalProgressRedrawsOneLine) {
+  // AUGER_PROGRESS=terminal forces the bar a terminal gets: redrawn with '\r' and erased to the line end
+  const auto r = run_auger("dem run " + cases + "tiny_periodic.toml --set run.duration_s=0.1 --format json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto t = run_env_auger("AUGER_PROGRESS=terminal",
+                               "dem run " + cases + "tiny_periodic.toml --set run.duration_s=0.1 --format json");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  EXPECT_NE(t.err.find("\rrun ["), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("\x1b[K"), std::string::npos) << t.err;
+  EXPECT_EQ(t.err.find("progress stage="), std::string::npos) << t.err;
+  EXPECT_EQ(r.out, t.out) << "the progress style must not change the result";
+  const auto bad = run_env_auger("AUGER_PROGRESS=fancy", "dem run " + cases + "tiny_periodic.toml");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("AUGER_PROGRESS"), std::string::npos) << bad.err;
 }
 
 TEST(DemCli, BadInputExitsWithTwoAndSaysWhy) {

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "auger/core/error.hpp"
+#include "auger/core/progress.hpp"
 #include "auger/io/csv.hpp"
 #include "auger/io/vtk_writer.hpp"
 #include "auger/pipeline/dem_case.hpp"
@@ -92,10 +93,27 @@ TEST(DemCase, TinyPeriodicRunWritesRecordFramesAndCollection) {
   pipeline::DemRunOptions o;
   o.out_dir = dir;
   o.vtk_every = 1;
-  int lines = 0;
-  o.progress = [&](const std::string&) { ++lines; };
+  struct Stages : auger::ProgressSink {
+    std::vector<auger::ProgressReport> reports;
+    void report(const auger::ProgressReport& r) override { reports.push_back(r); }
+    void message(const std::string&) override {}
+  } stages;
+  o.progress_sink = &stages;
   const auto out = pipeline::run_dem_case(c, o);
-  EXPECT_GE(lines, 3);
+  // the fill in spheres, then the run in simulated seconds from 0 to run.duration_s
+  ASSERT_GE(stages.reports.size(), 3u);
+  EXPECT_EQ(stages.reports.front().stage, "fill");
+  EXPECT_EQ(stages.reports.back().stage, "run");
+  EXPECT_TRUE(stages.reports.back().finished);
+  EXPECT_DOUBLE_EQ(stages.reports.back().done, 0.1);
+  EXPECT_EQ(stages.reports.back().unit, "s");
+  bool fill_finished = false;
+  for (const auto& r : stages.reports) {
+    if (r.stage != "fill" || !r.finished) continue;
+    fill_finished = true;
+    EXPECT_DOUBLE_EQ(r.done, static_cast<double>(out.result.ledger.inserted_count())) << "spheres placed";
+  }
+  EXPECT_TRUE(fill_finished);
   ASSERT_TRUE(fs::exists(dir / "run.json"));
   ASSERT_TRUE(fs::exists(dir / "run.csv"));
   ASSERT_TRUE(fs::exists(dir / "samples.csv"));

@@ -21,10 +21,11 @@ struct DemCostModel {
   /// docs/benchmarks.md, "The conveyor slice": study_flood_slice, one thread, CPU time, 3.06e6 particle-steps/s.
   double particle_steps_per_cpu_s = 3.06e6;
   std::string throughput_source = "docs/benchmarks.md, conveyor slice (study_flood_slice, 1 thread)";
-  /// Peak resident size of `auger dem run` against spheres, tiny_periodic with three radii (docs/conveyor.md,
-  /// "Cost estimate and limits"): slope and intercept of the straight line through the measurements.
-  double bytes_per_sphere = 2000.0;
-  double base_bytes = 40.0e6;
+  /// Peak resident size of `auger dem run` against spheres: study_flood_slice (JKR, fill 1.2) at radii 3, 2 and
+  /// 1.5 mm, 3564 to 28514 spheres, the slope and intercept of the line through them (docs/conveyor.md, "Cost
+  /// estimate and limits"). Hertz spheres at 30 % fill need less (about 1850 bytes a sphere).
+  double bytes_per_sphere = 3200.0;
+  double base_bytes = 31.0e6;
 };
 
 struct DemCostEstimate {
