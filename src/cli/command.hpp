@@ -1,7 +1,6 @@
 #pragma once
 // Shared plumbing of the auger subcommands: registration, output format options, progress output.
 #include <CLI/CLI.hpp>
-
 #include <functional>
 #include <string>
 

@@ -153,8 +153,8 @@ std::string TerminalProgressRenderer::format(const ProgressReport& r, int bar_wi
   char pct[16];
   std::snprintf(pct, sizeof pct, "%3.0f%%", 100.0 * fraction);
   std::string line = r.stage + " [" + std::string(static_cast<std::size_t>(full), '#') +
-                     std::string(static_cast<std::size_t>(bar_width - full), '.') + "] " + pct + " " +
-                     number(r.done) + "/" + number(r.total) + " " + r.unit;
+                     std::string(static_cast<std::size_t>(bar_width - full), '.') + "] " + pct + " " + number(r.done) +
+                     "/" + number(r.total) + " " + r.unit;
   if (r.rate_per_s > 0.0) line += ", " + number(r.rate_per_s) + " " + r.unit + "/s";
   if (r.finished) {
     line += ", took " + format_duration_s(r.elapsed_s);

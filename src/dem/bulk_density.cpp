@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <memory>
@@ -124,8 +125,12 @@ BulkDensityResult run_fill_and_scrape(const BulkDensityCase& c, double particle_
     sim.run_steps(steps_per_check);
     const double energy_per_sphere = sim.kinetic_energy_j() / static_cast<double>(result.poured);
     if (sim.time_s() > 1.5 * fall_time && energy_per_sphere < stop_energy_j) break;
-    settle_stage.update(sim.time_s(), "kinetic energy per sphere " + format_value(energy_per_sphere) +
-                                          " J, stops below " + format_value(stop_energy_j) + " J");
+    if (settle_stage.active()) {
+      char detail[96];
+      std::snprintf(detail, sizeof detail, "kinetic energy per sphere %.3g J, stops below %.3g J", energy_per_sphere,
+                    stop_energy_j);
+      settle_stage.update(sim.time_s(), detail);
+    }
     if (!settle_stage.active() && progress &&
         std::chrono::duration<double>(clock::now() - last_report).count() >= progress_interval_s) {
       last_report = clock::now();
@@ -353,8 +358,8 @@ DensitySearchResult search_particle_density(const BulkDensityCase& c, const Dens
   auto fill_test = [&](double rho_p) {
     const std::string label = "fill test " + std::to_string(r.evaluations + 1);
     PrefixedProgressSink stages(o.progress_sink, label);
-    const BulkDensityResult t = run_fill_and_scrape(c, rho_p, c.seed, within_test(label), 10.0,
-                                                    o.progress_sink != nullptr ? &stages : nullptr);
+    const BulkDensityResult t =
+        run_fill_and_scrape(c, rho_p, c.seed, within_test(label), 10.0, o.progress_sink != nullptr ? &stages : nullptr);
     ++r.evaluations;
     if (o.progress) {
       o.progress("fill test " + std::to_string(r.evaluations) + ": particle density " + format_value(rho_p) +
@@ -391,9 +396,9 @@ DensitySearchResult search_particle_density(const BulkDensityCase& c, const Dens
   for (int s = 1; s < o.seeds; ++s) {
     const std::string label = "repeat " + std::to_string(s);
     PrefixedProgressSink stages(o.progress_sink, label);
-    const BulkDensityResult t = run_fill_and_scrape(c, best, c.seed + 7919u * static_cast<std::uint64_t>(s),
-                                                    within_test(label), 10.0,
-                                                    o.progress_sink != nullptr ? &stages : nullptr);
+    const BulkDensityResult t =
+        run_fill_and_scrape(c, best, c.seed + 7919u * static_cast<std::uint64_t>(s), within_test(label), 10.0,
+                            o.progress_sink != nullptr ? &stages : nullptr);
     phi.push_back(t.packing_fraction);
     if (o.progress) {
       o.progress("repeat " + std::to_string(s) + ": bulk " + format_value(t.bulk_density_kg_m3) + " kg/m^3 (phi " +

@@ -2,6 +2,8 @@
 // factory, removal of discharged spheres, the per-step measurements and the steady-state analysis.
 #include "auger/dem/conveyor.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -16,8 +18,6 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
-
-#include <omp.h>
 
 #include "auger/core/atomic_file.hpp"
 #include "auger/core/error.hpp"
@@ -397,8 +397,7 @@ std::size_t periodic_fill_sphere_count(const ConveyorCase& c) {
 std::size_t full_conveyor_sphere_capacity(const ConveyorCase& c) {
   const double tube_m3 = free_volume_per_pitch_m3(c) * (c.tube_end_m - c.tube_start_m) / lead(c);
   const double hopper_m3 = c.hopper.width_m * c.feed_length_m * c.hopper.height_m;
-  return static_cast<std::size_t>(
-      std::llround((tube_m3 + hopper_m3) * c.bulk_density_kg_m3 / mean_sphere_mass_kg(c)));
+  return static_cast<std::size_t>(std::llround((tube_m3 + hopper_m3) * c.bulk_density_kg_m3 / mean_sphere_mass_kg(c)));
 }
 
 ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& observer, const ConveyorRunControl& control) {
@@ -999,7 +998,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
 
   const double exit_x = removal_x(c), exit_z = removal_z(c);
   ProgressStage run_progress(control.progress, "run", "s", c.duration_s, sim.time_s() - t0);
-  std::string run_detail;  // the last window's figures
+  std::string run_detail;                          // the last window's figures
   constexpr std::size_t kProgressEverySteps = 32;  // the renderers throttle by wall time; this bounds the calls
   while (sim.time_s() < t_end - 1e-12) {
     sim.step();

@@ -49,10 +49,10 @@ DemCostEstimate estimate_dem_cost(const DemCase& c, const DemCostModel& model) {
   }
   const auto& m = cc.particles.material;
   // The engine's automatic step (Simulation::initialize): rayleigh_fraction x the smallest sphere's Rayleigh time.
-  e.time_step_s = cc.time_step_s > 0.0 ? cc.time_step_s
-                                       : cc.rayleigh_fraction * dem::rayleigh_time(cc.particles.radius_min_m,
-                                                                                   m.density_kg_m3,
-                                                                                   m.youngs_modulus_pa, m.poisson_ratio);
+  e.time_step_s = cc.time_step_s > 0.0
+                      ? cc.time_step_s
+                      : cc.rayleigh_fraction * dem::rayleigh_time(cc.particles.radius_min_m, m.density_kg_m3,
+                                                                  m.youngs_modulus_pa, m.poisson_ratio);
   e.duration_s = cc.duration_s;
   e.steps = std::ceil(cc.duration_s / e.time_step_s);
   e.memory_bytes = model.base_bytes + model.bytes_per_sphere * static_cast<double>(e.spheres);

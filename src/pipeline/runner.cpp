@@ -265,12 +265,18 @@ std::vector<RunRecord> Runner::run_indices(const std::vector<EvaluationInput>& i
     }
     std::ostringstream what;  // this point's outcome
     what << "point " << i + 1 << " ";
-    if (rec.cached) what << "cached";
-    else if (rec.result.ok()) what << "done in " << format_seconds(secs) << (rec.attempts > 1 ? " after a retry" : "");
-    else what << "FAILED after " << rec.attempts << " attempts: " << (rec.attempt_errors.empty() ? rec.result.reason : rec.attempt_errors.back());
+    if (rec.cached)
+      what << "cached";
+    else if (rec.result.ok())
+      what << "done in " << format_seconds(secs) << (rec.attempts > 1 ? " after a retry" : "");
+    else
+      what << "FAILED after " << rec.attempts
+           << " attempts: " << (rec.attempt_errors.empty() ? rec.result.reason : rec.attempt_errors.back());
     if (points.active()) {
-      if (rec.cached) points.skip(1.0, what.str());
-      else points.update(static_cast<double>(done), what.str());
+      if (rec.cached)
+        points.skip(1.0, what.str());
+      else
+        points.update(static_cast<double>(done), what.str());
       if (!rec.result.ok() && options_.progress) options_.progress(stage + ": " + what.str());
     } else if (options_.progress) {
       std::ostringstream line;

@@ -5,9 +5,8 @@
 #include <sys/resource.h>
 
 #include <chrono>
-#include <string>
-
 #include <nlohmann/json.hpp>
+#include <string>
 
 #include "cli_runner.hpp"
 
@@ -16,7 +15,8 @@ using namespace auger::test;
 namespace {
 const std::string cases = std::string(AUGER_SOURCE_DIR) + "/models/cases/";
 // study_periodic with 0.2 mm spheres (radius 0.1 mm) instead of its 2 mm: 1000 times the spheres
-const std::string fine = cases + "study_periodic.toml --set particles.radius_min_m=0.0001 --set particles.radius_max_m=0.0001";
+const std::string fine =
+    cases + "study_periodic.toml --set particles.radius_min_m=0.0001 --set particles.radius_max_m=0.0001";
 }  // namespace
 
 TEST(DemCostCli, FineSpheresAreRefusedAtOnceWithTheFix) {
@@ -53,9 +53,10 @@ TEST(DemCostCli, EstimateAloneIsPrintedWithForce) {
 // through peak resident sizes of study_flood_slice runs, JKR at fill 1.2) must be within a factor 2 of the peak
 // resident size of this different case (Hertz test spheres, 1.5 mm, fill 0.3, about 12,800 spheres).
 TEST(DemCostCli, EstimateOfASmallCaseMatchesTheRun) {
-  const std::string small = cases + "tiny_periodic.toml --set particles.radius_min_m=0.0015 --set "
-                                    "particles.radius_max_m=0.0015 --set run.duration_s=0.01 --set "
-                                    "run.sample_interval_s=0.002 --threads 1";
+  const std::string small = cases +
+                            "tiny_periodic.toml --set particles.radius_min_m=0.0015 --set "
+                            "particles.radius_max_m=0.0015 --set run.duration_s=0.01 --set "
+                            "run.sample_interval_s=0.002 --threads 1";
   const auto e = run_auger("dem run " + small + " --estimate --format json");
   ASSERT_EQ(e.exit_code, 0) << e.err;
   const auto est = nlohmann::json::parse(e.out);

@@ -1,12 +1,12 @@
 // Progress stages and renderers with an injected clock: rate and ETA against hand values, the plain renderer's
 // lines for a scripted sequence, the terminal renderer's redraw and throttling.
-#include "auger/core/progress.hpp"
-
 #include <gtest/gtest.h>
 
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "auger/core/progress.hpp"
 
 namespace {
 
@@ -110,8 +110,7 @@ TEST(Progress, PlainRendererPrintsEveryStepAndTheEnd) {
   stage.finish();
   const auto lines = lines_of(out.str());
   ASSERT_EQ(lines.size(), 5u) << out.str();
-  EXPECT_EQ(lines[0],
-            "progress stage=\"run\" done=0 total=8 unit=s percent=0.0 rate_per_s=? eta_s=? elapsed_s=0");
+  EXPECT_EQ(lines[0], "progress stage=\"run\" done=0 total=8 unit=s percent=0.0 rate_per_s=? eta_s=? elapsed_s=0");
   // 2 s simulated in 2 s: rate 1, 6 s left
   EXPECT_EQ(lines[1], "progress stage=\"run\" done=2 total=8 unit=s percent=25.0 rate_per_s=1 eta_s=6 elapsed_s=2");
   // 4 in 5 s: rate 0.8, 4 left: 5 s

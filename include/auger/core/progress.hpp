@@ -23,15 +23,15 @@ double steady_clock_seconds();
 
 /// One report of a stage.
 struct ProgressReport {
-  std::string stage;        ///< "fill", "run", "screening points"
-  std::string unit;         ///< unit of done and total: "s" (simulated seconds), "spheres", "points"
+  std::string stage;  ///< "fill", "run", "screening points"
+  std::string unit;   ///< unit of done and total: "s" (simulated seconds), "spheres", "points"
   double done = 0.0;
   double total = 0.0;
   double elapsed_s = 0.0;   ///< wall time since the stage began
   double rate_per_s = 0.0;  ///< units per wall second (see the header comment); 0: not known yet
   double eta_s = -1.0;      ///< wall seconds left; -1: not known yet
   bool finished = false;
-  std::string detail;       ///< shown after the figures (e.g. the last mass flow)
+  std::string detail;  ///< shown after the figures (e.g. the last mass flow)
 };
 
 /// Where reports go. Implementations are thread safe (a campaign's points finish on several threads).

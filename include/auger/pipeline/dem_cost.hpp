@@ -29,9 +29,9 @@ struct DemCostModel {
 };
 
 struct DemCostEstimate {
-  std::string mode;                  ///< "periodic" or "full"
+  std::string mode;  ///< "periodic" or "full"
   std::size_t spheres = 0;
-  std::string spheres_basis;         ///< how the count was found
+  std::string spheres_basis;  ///< how the count was found
   double time_step_s = 0.0;
   double duration_s = 0.0;
   double steps = 0.0;
