@@ -395,9 +395,17 @@ std::size_t periodic_fill_sphere_count(const ConveyorCase& c) {
 }
 
 std::size_t full_conveyor_sphere_capacity(const ConveyorCase& c) {
-  const double tube_m3 = free_volume_per_pitch_m3(c) * (c.tube_end_m - c.tube_start_m) / lead(c);
+  // The pre-fill's rule (prefill() below): the feed section and the hopper at the loose lattice's solid fraction,
+  // the conveying pitches at the fill ratio, at least 1.
+  constexpr double kLooseLatticeSolidFraction = 0.74 / (1.1 * 1.1 * 1.1);
+  const double per_pitch_m3 = free_volume_per_pitch_m3(c);
+  const double feed_m3 = per_pitch_m3 * c.feed_length_m / lead(c);
+  const double conveying_m3 = per_pitch_m3 * (c.tube_end_m - c.tube_start_m - c.feed_length_m) / lead(c);
   const double hopper_m3 = c.hopper.width_m * c.feed_length_m * c.hopper.height_m;
-  return static_cast<std::size_t>(std::llround((tube_m3 + hopper_m3) * c.bulk_density_kg_m3 / mean_sphere_mass_kg(c)));
+  const double mass_kg =
+      (feed_m3 + hopper_m3) * kLooseLatticeSolidFraction * c.particles.material.density_kg_m3 +
+      conveying_m3 * std::max(1.0, c.prefill_fill_level) * c.bulk_density_kg_m3;
+  return static_cast<std::size_t>(std::llround(mass_kg / mean_sphere_mass_kg(c)));
 }
 
 ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& observer, const ConveyorRunControl& control) {

@@ -45,7 +45,7 @@ DemCostEstimate estimate_dem_cost(const DemCase& c, const DemCostModel& model) {
     e.spheres_basis = "the periodic fill's count: fill_level x bulk density x free volume / mean sphere mass";
   } else {
     e.spheres = dem::full_conveyor_sphere_capacity(cc);
-    e.spheres_basis = "tube and hopper full at the bulk density (an upper bound)";
+    e.spheres_basis = "feed section and hopper charged as the pre-fill does, conveying pitches at max(1, prefill fill)";
   }
   const auto& m = cc.particles.material;
   // The engine's automatic step (Simulation::initialize): rayleigh_fraction x the smallest sphere's Rayleigh time.

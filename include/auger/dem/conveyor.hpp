@@ -216,8 +216,9 @@ double plug_flow_bound_kg_s(const ConveyorCase& c);
 /// Spheres the periodic fill aims at (the count run_conveyor places): fill_level · ρ_b · free volume of the
 /// pitches / mean sphere mass, rounded.
 std::size_t periodic_fill_sphere_count(const ConveyorCase& c);
-/// Spheres of a full conveyor with its tube (free volume between the flights over [tube_start, tube_end]) and its
-/// hopper column (width · feed length · height) full at the bulk density: an upper bound of what the run holds.
+/// Spheres of a full conveyor charged as the pre-fill charges it: the feed section's free volume between the
+/// flights and the hopper column (width · feed length · height) at the loose lattice's solid fraction 0.56, the
+/// conveying pitches at max(1, prefill.fill_level) · the bulk density. The run's own count moves around it.
 std::size_t full_conveyor_sphere_capacity(const ConveyorCase& c);
 
 /// Runs the case. Throws InputError (bad case), ModelError (mass balance), NumericalError (unstable step),
