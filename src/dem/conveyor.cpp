@@ -402,9 +402,8 @@ std::size_t full_conveyor_sphere_capacity(const ConveyorCase& c) {
   const double feed_m3 = per_pitch_m3 * c.feed_length_m / lead(c);
   const double conveying_m3 = per_pitch_m3 * (c.tube_end_m - c.tube_start_m - c.feed_length_m) / lead(c);
   const double hopper_m3 = c.hopper.width_m * c.feed_length_m * c.hopper.height_m;
-  const double mass_kg =
-      (feed_m3 + hopper_m3) * kLooseLatticeSolidFraction * c.particles.material.density_kg_m3 +
-      conveying_m3 * std::max(1.0, c.prefill_fill_level) * c.bulk_density_kg_m3;
+  const double mass_kg = (feed_m3 + hopper_m3) * kLooseLatticeSolidFraction * c.particles.material.density_kg_m3 +
+                         conveying_m3 * std::max(1.0, c.prefill_fill_level) * c.bulk_density_kg_m3;
   return static_cast<std::size_t>(std::llround(mass_kg / mean_sphere_mass_kg(c)));
 }
 

@@ -5,8 +5,10 @@
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <vector>
 
 #include "auger/core/error.hpp"
+#include "auger/core/progress.hpp"
 #include "auger/pipeline/runner.hpp"
 
 namespace fs = std::filesystem;
@@ -173,4 +175,36 @@ TEST(Runner, ParallelResultsEqualSerial) {
   const auto a = Runner(ev, {{}, 1, 2, {}}).run(in, "s");
   const auto b = Runner(ev, {{}, 3, 2, {}}).run(in, "p");
   for (std::size_t i = 0; i < in.size(); ++i) EXPECT_EQ(a[i].result.mass_flow_kg_s, b[i].result.mass_flow_kg_s);
+}
+
+// The runner reports each run() call as one stage in points: total = the points, finished at the end; on a second
+// run every point comes from the cache, counts as done but not towards the rate (no rate, no ETA from it).
+TEST(Runner, ReportsPointsAsAStageAndSkipsCachedOnes) {
+  struct Stages : auger::ProgressSink {
+    std::vector<auger::ProgressReport> reports;
+    void report(const auger::ProgressReport& r) override { reports.push_back(r); }
+    void message(const std::string&) override {}
+  };
+  const auto dir = scratch("stages");
+  auto ev = linear();
+  const auto in = inputs(5);
+  Stages first, second;
+  RunnerOptions o{dir, 2, 2, {}};
+  o.progress_sink = &first;
+  Runner(ev, o).run(in, "screening");
+  ASSERT_EQ(first.reports.size(), 7u);  // the start, one per point, the end
+  EXPECT_EQ(first.reports.front().stage, "screening");
+  EXPECT_EQ(first.reports.front().unit, "points");
+  EXPECT_DOUBLE_EQ(first.reports.front().total, 5.0);
+  EXPECT_DOUBLE_EQ(first.reports.front().done, 0.0);
+  for (std::size_t k = 1; k <= 5; ++k) EXPECT_DOUBLE_EQ(first.reports[k].done, static_cast<double>(k));
+  EXPECT_TRUE(first.reports.back().finished);
+  o.progress_sink = &second;
+  Runner(ev, o).run(in, "screening");
+  ASSERT_EQ(second.reports.size(), 7u);
+  for (std::size_t k = 1; k <= 5; ++k) {
+    EXPECT_NE(second.reports[k].detail.find("cached"), std::string::npos) << second.reports[k].detail;
+    EXPECT_EQ(second.reports[k].rate_per_s, 0.0) << "cached points take no time: no rate from them";
+  }
+  EXPECT_DOUBLE_EQ(second.reports.back().done, 5.0);
 }
