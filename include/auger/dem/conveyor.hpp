@@ -30,6 +30,10 @@
 #include "auger/dem/helicoid.hpp"
 #include "auger/dem/particles.hpp"
 
+namespace auger {
+class ProgressSink;  // auger/core/progress.hpp
+}
+
 namespace auger::dem {
 
 class ShellCylinderWall;  // auger/dem/conveyor_walls.hpp
@@ -202,6 +206,9 @@ struct ConveyorRunControl {
   std::string checkpoint_dir;
   std::string resume_dir;                  ///< continue from the checkpoint in this directory (same case)
   std::size_t stop_after_checkpoints = 0;  ///< tests: stop after writing this many checkpoints (0: never)
+  /// Stages "fill" (periodic: spheres placed, settling between rounds) and "run" (simulated seconds of
+  /// run.duration_s, the last window's mass flow and sphere count as detail); null: no reports.
+  ProgressSink* progress = nullptr;
 };
 
 /// Validates the case (throws InputError naming the key and value).
@@ -214,6 +221,13 @@ double conveyor_signed_speed_rpm(const ConveyorCase& c);
 TriangleMesh conveyor_static_mesh(const ConveyorCase& c);
 /// ρ_b · π/4 (D² − d²) · pitch · |n| [kg/s].
 double plug_flow_bound_kg_s(const ConveyorCase& c);
+/// Spheres the periodic fill aims at (the count run_conveyor places): fill_level · ρ_b · free volume of the
+/// pitches / mean sphere mass, rounded.
+std::size_t periodic_fill_sphere_count(const ConveyorCase& c);
+/// Spheres of a full conveyor charged as the pre-fill charges it: the feed section's free volume between the
+/// flights and the hopper column (width · feed length · height) at the loose lattice's solid fraction 0.56, the
+/// conveying pitches at max(1, prefill.fill_level) · the bulk density. The run's own count moves around it.
+std::size_t full_conveyor_sphere_capacity(const ConveyorCase& c);
 
 /// Runs the case. Throws InputError (bad case), ModelError (mass balance), NumericalError (unstable step),
 /// IoError (checkpoint files).
