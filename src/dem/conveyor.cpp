@@ -609,6 +609,8 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     const double band_lo = std::max(base + rmax, std::min(base + level * h, band_hi - 4.0 * rmax));
     if (band_hi <= band_lo) return;
     const double deficit_kg = (c.hopper.level_fraction - level) * c.bulk_density_kg_m3 * hopper_footprint_m2 * h;
+    const double mean_particle_mass =
+        c.particles.material.density_kg_m3 * 4.0 / 3.0 * pi * mean_cube_radius(c.particles);
     const std::size_t wanted = std::min<std::size_t>(
         c.hopper.max_per_feed, static_cast<std::size_t>(std::ceil(deficit_kg / mean_particle_mass)));
     const double w = 0.5 * c.hopper.width_m;

@@ -171,18 +171,18 @@ TEST(TransientCalibration, AParameterTheRunCannotSeeIsNotIdentified) {
 }
 
 TEST(TransientCalibration, AFitPressedAgainstAParameterBoundIsNotIdentified) {
-  // Data of phi_max = 1.5 (the model's upper limit) scaled by 1.2 in flow and holdup: the best fit wants phi_max
-  // = 1.8, outside the model; the fit stops at the bound and must say so rather than print its tiny interval.
+  // Data of phi_max = 2 (the model's upper limit) scaled by 1.2 in flow and holdup: the best fit wants phi_max
+  // = 2.4, outside the model; the fit stops at the bound and must say so rather than print its tiny interval.
   reduced::ReducedModelParameters truth = start_up_truth();
-  truth.max_fill = 1.5;
+  truth.max_fill = 2.0;
   TransientObservation o = synthetic_start_up(truth, 51u, 20);
   for (double& f : o.mass_flow_kg_s) f *= 1.2;
   for (double& h : o.conveying_holdup_kg) h *= 1.2;
   reduced::ReducedModelParameters start = truth;
-  start.max_fill = 1.2;
+  start.max_fill = 1.6;
   const auto fit = calib::fit_transient(start, {"max_fill"}, {o});
   ASSERT_EQ(fit.fitted.size(), 1u);
-  EXPECT_NEAR(fit.fitted[0].value, 1.5, 1e-3);
+  EXPECT_NEAR(fit.fitted[0].value, 2.0, 1e-3);
   EXPECT_FALSE(fit.fitted[0].identified);
   bool noted = false;
   for (const auto& n : fit.notes) noted |= n.find("edge of its valid range") != std::string::npos;

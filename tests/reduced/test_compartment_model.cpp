@@ -120,8 +120,12 @@ TEST(CompartmentModel, SpeedDrivenIntakeMatchesClosedForm) {
       EXPECT_NEAR(q, q_exact, 1e-12 * q_exact) << "beta " << beta << ", " << rpm << " r/min";
       const double ratio = q / full_fill_capacity_kg_s(p, rpm);
       if (rpm == 60.0) ratio_at_60 = ratio;
-      if (beta == 1.0) EXPECT_NEAR(ratio, ratio_at_60, 1e-12) << rpm;
-      if (beta == 2.0 && rpm > 60.0) EXPECT_GT(ratio, ratio_at_60 + 1e-3) << rpm;  // intake outpaces the screw
+      if (beta == 1.0) {
+        EXPECT_NEAR(ratio, ratio_at_60, 1e-12) << rpm;
+      }
+      if (beta == 2.0 && rpm > 60.0) {
+        EXPECT_GT(ratio, ratio_at_60 + 1e-3) << rpm;  // the intake outpaces the screw
+      }
     }
   }
   ReducedModelParameters bad;

@@ -6,13 +6,13 @@
 # models/reduced/truth/full_conveyor/startup_<RPM>rpm/, where `auger reduced dem-transient` reads it.
 #
 # Usage: validation/reduced_model/make_truth_full_conveyor.sh AUGER_EXE [WORK_DIR]
-# Environment: SPEEDS (default "100 140"), DURATION_S (default 6.0), NICE (default 10).
+# Environment: SPEEDS (default "60 100 120 140"), DURATION_S (default 6.0), NICE (default 10).
 # A run whose record already exists in WORK_DIR/runs is not rerun.
 set -euo pipefail
 AUGER=$(readlink -f "${1:?usage: make_truth_full_conveyor.sh AUGER_EXE [WORK_DIR]}")
 WORK=${2:-${TMPDIR:-/tmp}/auger_truth_full}
 ROOT=$(cd "$(dirname "$0")/../.." && pwd)
-SPEEDS=${SPEEDS:-100 140}
+SPEEDS=${SPEEDS:-60 100 120 140}
 DURATION_S=${DURATION_S:-6.0}
 NICE=${NICE:-10}
 SETS=(--set particles.density_kg_m3=1043.96 --set particle_particle.friction=0.289
