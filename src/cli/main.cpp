@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "auger/core/error.hpp"
+#include "auger/dem/openmp_wait_policy.hpp"
 #include "command.hpp"
 
 namespace {
@@ -42,6 +43,9 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // OpenMP threads that wait sleep instead of spinning (unless OMP_WAIT_POLICY or GOMP_SPINCOUNT says otherwise):
+  // on a shared machine spinning threads made 2 DEM threads slower than 1 (auger/dem/openmp_wait_policy.hpp).
+  auger::dem::reexec_with_passive_openmp_wait(argv);
   try {
     return run(argc, argv);
   } catch (...) {  // setting up the commands threw before run's handlers (e.g. out of memory)

@@ -230,6 +230,10 @@ void Simulation::prepare() {
 
 void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_order) {
   for (auto& p : particles_.position_m) p = settings_.box.wrap(p);
+  // The list build and the history carry-over run on this step's threads (all of the team, or one: see
+  // step_threads_); an unreachable threshold keeps them serial.
+  const bool parallel = particles_.size() >= settings_.parallel_threshold && step_threads() > 1;
+  const std::size_t list_threshold = parallel ? settings_.parallel_threshold : static_cast<std::size_t>(-1);
   std::vector<std::size_t> kept;
   bool compact = false;
   if (settings_.remove_outside_box && explicit_order == nullptr) {
@@ -285,7 +289,7 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
       order = kept;  // compaction (sorting resumes at the next sorting rebuild)
     } else {
       list_.build(particles_.position_m, particles_.radius_m, settings_.box, particle_range_m_, settings_.skin_m,
-                settings_.parallel_threshold);
+                list_threshold);
       order = list_.cell_order();
     }
     particles_.permute(order);
@@ -301,7 +305,7 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
     wall_slot_history_.swap(histories);
   }
   list_.build(particles_.position_m, particles_.radius_m, settings_.box, particle_range_m_, settings_.skin_m,
-                settings_.parallel_threshold);
+                list_threshold);
   const std::size_t pairs = list_.pair_count();
   // Every entry is written below (carried over or default), in parallel: no serial clearing pass first.
   pair_history_.set_cold(needs_cold_history(settings_.model));
@@ -310,7 +314,6 @@ void Simulation::rebuild(bool sort, const std::vector<std::size_t>* explicit_ord
   const std::uint32_t* second = list_.second().data();
   PairHistories& history = pair_history_;
   const auto loop_count = static_cast<std::ptrdiff_t>(pairs);
-  const bool parallel = particles_.size() >= settings_.parallel_threshold;
   if (by_index && !previous_first_.empty()) {
     // CSR index of the previous list by first particle (it was sorted by first).
     const std::size_t n = particles_.size();
@@ -1300,8 +1303,7 @@ bool Simulation::compute_forces(double history_dt_s, bool kick_half_step, bool d
   for (auto& wall : walls_) wall->set_time(time_);
   const std::size_t n = particles_.size();
 #ifdef _OPENMP
-  const std::size_t threads =
-      n >= settings_.parallel_threshold ? static_cast<std::size_t>(std::max(1, omp_get_max_threads())) : 1;
+  const std::size_t threads = n >= settings_.parallel_threshold ? static_cast<std::size_t>(step_threads()) : 1;
 #else
   const std::size_t threads = 1;
 #endif
@@ -1334,9 +1336,24 @@ bool Simulation::compute_forces(double history_dt_s, bool kick_half_step, bool d
 
 void Simulation::step() { advance(false); }
 
+int Simulation::step_threads() const {
+#ifdef _OPENMP
+  return step_threads_ > 0 ? step_threads_ : std::max(1, omp_get_max_threads());
+#else
+  return 1;
+#endif
+}
+
 void Simulation::advance(bool drift_next) {
   if (!initialized_) initialize();
   const std::size_t n = particles_.size();
+#ifdef _OPENMP
+  // This step's threads: the whole team, or one where the governor measured the team slower (a shared machine).
+  const int team = std::max(1, omp_get_max_threads());
+  const bool governed = settings_.adaptive_threads && team > 1 && n >= settings_.parallel_threshold;
+  step_threads_ = governed ? thread_governor_.threads(team) : team;
+  const double step_started_s = governed ? omp_get_wtime() : 0.0;
+#endif
   const double half = 0.5 * dt_;
   auto& x = particles_.position_m;
   auto& v = particles_.velocity_m_s;
@@ -1362,7 +1379,8 @@ void Simulation::advance(bool drift_next) {
     max_displacement2 = next_drift_max_displacement2_;
     runaway = next_drift_runaway_;
   } else {
-#pragma omp parallel for schedule(static) reduction(max : max_displacement2) reduction(|| : runaway) if (n >= parallel_threshold)
+#pragma omp parallel for schedule(static) num_threads(step_threads()) reduction(max : max_displacement2) \
+    reduction(|| : runaway) if (n >= parallel_threshold && step_threads() > 1)
     for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
       const std::size_t i = static_cast<std::size_t>(ii);
       v[i] += f[i] * (half / m[i]);
@@ -1402,6 +1420,9 @@ void Simulation::advance(bool drift_next) {
                          "or particles created deeply overlapping; the last checkpoint written before this time is "
                          "still good");
   }
+#ifdef _OPENMP
+  if (governed) thread_governor_.record(omp_get_wtime() - step_started_s);
+#endif
 }
 
 void Simulation::throw_runaway_particle() const {

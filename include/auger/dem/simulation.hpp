@@ -14,6 +14,7 @@
 #include "auger/dem/pair_batch.hpp"
 #include "auger/dem/pair_history.hpp"
 #include "auger/dem/particles.hpp"
+#include "auger/dem/thread_governor.hpp"
 #include "auger/dem/wall.hpp"
 
 namespace auger::dem {
@@ -41,6 +42,10 @@ struct SimulationSettings {
   /// every law except `mindlin_deresiewicz` and own-spin rolling). false: the scalar loop, which gives the same
   /// bits (the tests compare the two).
   bool batched_pairs = true;
+  /// Steps choose between the whole OpenMP team and one thread by their measured wall time (ThreadGovernor,
+  /// thread_governor.hpp): on a machine where other work holds a core the team can be slower than one thread.
+  /// Results do not depend on it (any thread count gives the same bits). false: always the whole team.
+  bool adaptive_threads = true;
 };
 
 /// Force and torque (about the origin) that the particles exert on one wall, summed over the last force
@@ -102,6 +107,8 @@ class Simulation {
   const Wall& wall(std::size_t index) const { return *walls_.at(index); }
   const SimulationSettings& settings() const noexcept { return settings_; }
   std::size_t neighbor_rebuilds() const noexcept { return rebuilds_; }
+  /// The thread-count choice of the steps so far (SimulationSettings::adaptive_threads).
+  const ThreadGovernor& thread_governor() const noexcept { return thread_governor_; }
   /// Removes the particles with these persistent ids (duplicates allowed) together with their pair and wall
   /// contact histories. Survivors keep their ids (ids are never reused) and their contact histories; the
   /// survivors' current forces and torques lose the removed particles' contributions (so the next half kick
@@ -172,6 +179,8 @@ class Simulation {
   void build_force_blocks(std::size_t blocks);
   /// Which walls particle i must be searched against until the next list build (see wall_search_mask_).
   void build_wall_masks();
+  /// Threads of the current step (step_threads_, or the whole team before the first step).
+  int step_threads() const;
 
   SimulationSettings settings_;
   std::vector<Material> materials_;
@@ -273,6 +282,8 @@ class Simulation {
   bool next_drift_done_ = false;
   double next_drift_max_displacement2_ = 0.0;
   bool next_drift_runaway_ = false;
+  ThreadGovernor thread_governor_;
+  int step_threads_ = 0;  // threads of the current step (0: the whole team)
 };
 
 }  // namespace auger::dem
