@@ -49,7 +49,7 @@ while [[ $# -gt 0 ]]; do
     --chord-tolerance) tolerance="$2"; shift 2 ;;
     --cohesion-j-m3) cohesion="$2"; shift 2 ;;
     --perf) perf_split="$2"; shift 2 ;;
-    -h|--help) sed -n '2,24p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    -h|--help) sed -n '2,22p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "run_vs_liggghts.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done

@@ -39,7 +39,7 @@ while [[ $# -gt 0 ]]; do
     --conditions) conditions="$2"; shift 2 ;;
     --env) run_env="$2"; shift 2 ;;
     --out) out="$2"; shift 2 ;;
-    -h|--help) sed -n '2,19p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    -h|--help) sed -n '2,18p' "${BASH_SOURCE[0]}"; exit 0 ;;
     *) echo "run_slice_threads.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
   esac
 done
