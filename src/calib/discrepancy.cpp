@@ -8,6 +8,7 @@
 #include <numeric>
 #include <sstream>
 
+#include "auger/calib/discrepancy_auxiliary.hpp"
 #include "auger/calib/discrepancy_verdict.hpp"
 #include "auger/core/error.hpp"
 #include "auger/core/text.hpp"
@@ -355,13 +356,15 @@ DiscrepancyReport analyse_discrepancy(const MeasuredData& data, const Discrepanc
 
   for (const auto& m : library) {
     const bool requested = options.mechanisms.empty() || m->name() == "none" ||
-                           std::find(options.mechanisms.begin(), options.mechanisms.end(), m->name()) != options.mechanisms.end();
+                           std::find(options.mechanisms.begin(), options.mechanisms.end(), m->family()) != options.mechanisms.end();
     if (!requested) continue;
     CandidateResult c;
     c.name = m->name();
+    c.family = m->family();
     c.explanation = m->explanation();
     c.mechanism_parameters = static_cast<int>(m->parameters().size());
-    c.k = kf + c.mechanism_parameters;
+    c.chosen_shape_parameters = m->chosen_shape_parameters();
+    c.k = kf + c.mechanism_parameters + c.chosen_shape_parameters;
     c.not_applicable_reason = m->not_applicable_reason(data, options.freedom);
     if (c.not_applicable_reason.empty() && static_cast<int>(n) < c.k + 3)
       c.not_applicable_reason = "fewer rows (" + std::to_string(n) + ") than parameters + 3 (" + std::to_string(c.k + 3) + ")";
@@ -382,6 +385,10 @@ DiscrepancyReport analyse_discrepancy(const MeasuredData& data, const Discrepanc
     c.loo_rmse = rms(data.mass_flow_kg_s - c.loo_predicted);
     c.fitted_x = r.x;
     c.checks = check_residuals(data, data.mass_flow_kg_s - r.predicted, c.k, rep.speed_group, options.check_family_alpha);
+    if (const auto response = m->fill_response(); response && c.mechanism_parameters > 0) {
+      const Eigen::VectorXd q = adjusted_baseline(data, options.freedom, r.x);
+      add_checks(c.checks, auxiliary_agreement_checks(data, (r.predicted.array() / q.array()).matrix(), *response));
+    }
     if (c.mechanism_parameters > 0) c.implausible = m->implausible(c.parameters);
     if (c.mechanism_parameters > 0 && c.converged) c.unidentified = m->unidentified(c.parameters, data);
     if (c.converged && c.mechanism_parameters > 0) c.reading = m->reading(c.parameters, data, adjusted_baseline(data, options.freedom, r.x));

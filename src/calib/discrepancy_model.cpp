@@ -177,20 +177,23 @@ EmbeddedMechanismFit fit_mechanism_in_reduced_model(const MeasuredData& data, co
 }
 
 ReducedModelJudgement judge_reduced_against_truth(const ReducedModelCard& card, const std::vector<DemObservation>& held_out,
-                                                  const DiscrepancyOptions& options, const std::string& source) {
+                                                  const DiscrepancyOptions& options, const std::string& source,
+                                                  const std::vector<double>& std_kg_s) {
   NamedColumn rpm{std::string(speed_column), {}}, flow{std::string(mass_flow_column), {}};
   for (const auto& o : held_out) {
     rpm.values.push_back(o.speed_rpm);
     flow.values.push_back(o.mass_flow_kg_s);
   }
-  auto data = make_measured_data({rpm, flow}, "", source);
+  std::vector<NamedColumn> columns{rpm, flow};
+  if (!std_kg_s.empty()) columns.push_back({std::string(std_column), std_kg_s});
+  auto data = make_measured_data(columns, "", source);
   data.baseline_kg_s = reduced_model_baseline(card.parameters, data.speed_rpm);
   data.baseline_name = "model:" + (card.name.empty() ? std::string("reduced") : card.name);
   ReducedModelJudgement j;
   j.report = analyse_discrepancy(data, options);
   const auto& ch = j.report.chosen_candidate();
   j.verdict = to_string(j.report.verdict);
-  j.selected = j.report.verdict == Verdict::explained ? ch.name : j.verdict;
+  j.selected = j.report.verdict == Verdict::explained ? j.report.selected : j.verdict;
   if (j.report.verdict == Verdict::ambiguous) {
     j.selected += ":";
     for (std::size_t i = 0; i < j.report.ambiguous_with.size(); ++i) j.selected += (i ? "+" : " ") + j.report.ambiguous_with[i];

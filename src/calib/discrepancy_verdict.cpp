@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -33,6 +34,55 @@ const Mechanism* mechanism_named(const std::vector<std::unique_ptr<Mechanism>>& 
   for (const auto& m : library)
     if (m->name() == name) return m.get();
   return nullptr;
+}
+
+/// The member that represents `family` in the verdict (the one not superseded).
+const CandidateResult* representative(const DiscrepancyReport& rep, const std::string& family) {
+  for (const auto& c : rep.candidates)
+    if (c.family == family && c.applicable && !c.superseded) return &c;
+  for (const auto& c : rep.candidates)
+    if (c.family == family) return &c;
+  return &rep.candidates.front();
+}
+
+/// Members of one family (a nested form and its shaped generalisation) count once: the family is represented by its
+/// member with the lowest AICc among those that explain, or, when none explains, by its lowest-AICc member. A shaped
+/// member explains only with its shape exponent identified (interval excluding the nested value 1), so otherwise the
+/// nested member is the one reported. The others are marked superseded.
+void mark_superseded_members(DiscrepancyReport& rep) {
+  // A chosen exponent is identified when its likelihood-ratio interval {m : 2 ln LR(m) < chi2_1(0.95) = 3.841} over the
+  // set {1, 2} excludes the nested value: n ln(RSS_nested / RSS_shaped) >= 3.841 (Gaussian errors, Wilks 1938).
+  constexpr double kChi2OneDf95 = 3.841;
+  for (auto& c : rep.candidates) {
+    if (!c.applicable || c.chosen_shape_parameters == 0) continue;
+    const auto nested = std::find_if(rep.candidates.begin(), rep.candidates.end(),
+                                     [&](const auto& b) { return b.name == c.family && b.applicable; });
+    const double lr = nested == rep.candidates.end()
+                          ? 0.0
+                          : static_cast<double>(rep.n) * std::log(nested->rss / c.rss);
+    if (!(lr >= kChi2OneDf95) && c.unidentified.empty()) {
+      c.unidentified = "the likelihood-ratio interval of the shape exponent includes the nested value 1 (2 ln LR = " +
+                       fmt(lr, 3) + " < 3.84): the nested " + c.family + " is reported";
+      c.explains = false;
+    }
+  }
+  std::map<std::string, std::size_t> best;
+  for (std::size_t i = 1; i < rep.candidates.size(); ++i) {
+    const auto& c = rep.candidates[i];
+    if (!c.applicable) continue;
+    const auto it = best.find(c.family);
+    if (it == best.end()) {
+      best.emplace(c.family, i);
+      continue;
+    }
+    const auto& b = rep.candidates[it->second];
+    if ((c.explains && !b.explains) || (c.explains == b.explains && c.aicc < b.aicc)) it->second = i;
+  }
+  for (std::size_t i = 1; i < rep.candidates.size(); ++i) {
+    auto& c = rep.candidates[i];
+    const auto it = best.find(c.family);
+    c.superseded = c.applicable && it != best.end() && it->second != i;
+  }
 }
 
 bool speed_only(const std::string& name) {
@@ -74,13 +124,11 @@ Eigen::VectorXd adjusted(const Eigen::VectorXd& baseline, BaselineFreedom f, con
 std::string separating_measurement(const DiscrepancyReport& rep, const MeasuredData& data, BaselineFreedom freedom,
                                    const std::vector<std::unique_ptr<Mechanism>>& library, double noise_sd) {
   std::vector<const CandidateResult*> tied;
-  for (const auto& name : rep.ambiguous_with)
-    for (const auto& c : rep.candidates)
-      if (c.name == name) tied.push_back(&c);
+  for (const auto& name : rep.ambiguous_with) tied.push_back(representative(rep, name));
   std::string out;
   std::vector<const CandidateResult*> by_speed;
   for (const auto* c : tied)
-    if (speed_only(c->name)) by_speed.push_back(c);
+    if (speed_only(c->family)) by_speed.push_back(c);
   if (by_speed.size() >= 2) {
     const auto n = data.speed_rpm.size();
     Eigen::MatrixXd x(n, 2);
@@ -126,7 +174,7 @@ std::string separating_measurement(const DiscrepancyReport& rep, const MeasuredD
           " noise SD; inside the measured range at most " + fmt(in_range) + " kg/s at " + fmt(in_range_rpm) +
           " r/min; the baseline extended by its straight line in speed)";
   }
-  for (const auto* c : tied) out += (out.empty() ? "" : "; ") + auxiliary_hint(c->name);
+  for (const auto* c : tied) out += (out.empty() ? "" : "; ") + auxiliary_hint(c->family);
   return out;
 }
 
@@ -140,6 +188,7 @@ std::string why_not(const CandidateResult& c, const DiscrepancyOptions& o) {
            fmt(c.delta_aicc, 2) + "; needs p < " + fmt(o.alpha) + " and ΔAICc > " + fmt(o.min_delta_aicc) + ")";
   if (!c.unidentified.empty()) return "not identified: " + c.unidentified;
   if (!c.checks.all_pass) return "its own residuals fail " + c.checks.failed_text();
+  if (c.superseded) return "explains, but the " + c.family + " family's other member fits better (lower AICc)";
   return "explains";
 }
 
@@ -193,7 +242,8 @@ void explained_sentences(DiscrepancyReport& rep) {
   auto& s = rep.summary;
   const auto& ch = rep.candidates[rep.chosen];
   const auto& base = rep.baseline;
-  s.push_back("Verdict: explained by " + ch.name + " — " + ch.explanation + ".");
+  s.push_back("Verdict: explained by " + ch.family + (ch.name == ch.family ? "" : " (member " + ch.name + ")") + " — " +
+              ch.explanation + ".");
   s.push_back("Physical reading: " + ch.reading + ".");
   s.push_back("Gain: " + rep.loo_scheme + " RMSE " + fmt(base.loo_rmse) + " -> " + fmt(ch.loo_rmse) + " kg/s (" +
               fmt(100 * (1 - ch.loo_rmse / base.loo_rmse), 2) + " % lower), F-test p " + fmt_p(ch.f_test.p_value) +
@@ -244,12 +294,13 @@ void decide_verdict(DiscrepancyReport& rep, const MeasuredData& data, const Disc
   }
   rep.baseline = base;
   rep.chosen = 0;
+  mark_superseded_members(rep);
   if (base.checks.all_pass) {
     rep.verdict = Verdict::none;
   } else {
     std::vector<std::size_t> explaining;
     for (std::size_t i = 1; i < rep.candidates.size(); ++i)
-      if (rep.candidates[i].explains) explaining.push_back(i);
+      if (rep.candidates[i].explains && !rep.candidates[i].superseded) explaining.push_back(i);
     std::sort(explaining.begin(), explaining.end(),
               [&](auto a, auto b) { return rep.candidates[a].aicc < rep.candidates[b].aicc; });
     if (explaining.empty()) {
@@ -258,20 +309,22 @@ void decide_verdict(DiscrepancyReport& rep, const MeasuredData& data, const Disc
       const double best = rep.candidates[explaining.front()].aicc;
       for (auto i : explaining)
         if (rep.candidates[i].aicc - best < options.ambiguity_delta_aicc)
-          rep.ambiguous_with.push_back(rep.candidates[i].name);
+          rep.ambiguous_with.push_back(rep.candidates[i].family);
       // A mechanism that fits as well or better and passes the checks, but whose parameters are not identified, is a
       // rival too: naming the worse-fitting one alone would be a confident wrong name.
       for (std::size_t i = 1; i < rep.candidates.size(); ++i) {
         const auto& c = rep.candidates[i];
-        if (c.passes_threshold && !c.explains && c.checks.all_pass && c.aicc - best < options.ambiguity_delta_aicc)
-          rep.ambiguous_with.push_back(c.name);
+        if (!c.superseded && c.passes_threshold && !c.explains && c.checks.all_pass &&
+            c.aicc - best < options.ambiguity_delta_aicc)
+          rep.ambiguous_with.push_back(c.family);
       }
       if (rep.ambiguous_with.size() >= 2) {
         rep.verdict = Verdict::ambiguous;
       } else {
         rep.verdict = Verdict::explained;
         rep.chosen = explaining.front();
-        rep.selected = rep.candidates[rep.chosen].name;
+        rep.selected = rep.candidates[rep.chosen].family;
+        rep.selected_member = rep.candidates[rep.chosen].name;
         rep.ambiguous_with.clear();
       }
     }
@@ -291,19 +344,17 @@ void decide_verdict(DiscrepancyReport& rep, const MeasuredData& data, const Disc
       explained_sentences(rep);
       break;
     case Verdict::ambiguous: {
-      const auto& best = *std::find_if(rep.candidates.begin(), rep.candidates.end(),
-                                       [&](const auto& c) { return c.name == rep.ambiguous_with.front(); });
+      const auto& best = *representative(rep, rep.ambiguous_with.front());
       const double noise_sd = std::sqrt(best.rss / std::max(1.0, static_cast<double>(n) - best.k));
       rep.separating_measurement = separating_measurement(rep, data, options.freedom, library, noise_sd);
       std::string names, readings;
       for (const auto& name : rep.ambiguous_with) {
         names += (names.empty() ? "" : ", ") + name;
-        for (const auto& c : rep.candidates)
-          if (c.name == name)
-            readings += (readings.empty() ? "" : "; ") + name + " (ΔAICc " + fmt(c.delta_aicc, 3) + ", " +
-                        rep.loo_scheme + " RMSE " + fmt(c.loo_rmse) + " kg/s" +
-                        (c.unidentified.empty() ? std::string() : ", parameters not identified: " + c.unidentified) +
-                        "): " + c.reading;
+        const CandidateResult& c = *representative(rep, name);
+        readings += (readings.empty() ? "" : "; ") + name + (c.name == name ? "" : " (as " + c.name + ")") +
+                    " (ΔAICc " + fmt(c.delta_aicc, 3) + ", " + rep.loo_scheme + " RMSE " + fmt(c.loo_rmse) + " kg/s" +
+                    (c.unidentified.empty() ? std::string() : ", parameters not identified: " + c.unidentified) +
+                    "): " + c.reading;
       }
       rep.summary.push_back("Verdict: ambiguous — " + names + " explain the data about equally (within " +
                             fmt(options.ambiguity_delta_aicc) +

@@ -19,6 +19,7 @@
 #include "auger/pipeline/models_dir.hpp"
 #include "auger/pipeline/stats_report.hpp"
 #include "auger/pipeline/study.hpp"
+#include "auger/pipeline/study_discrepancy.hpp"
 #include "auger/stats/anova.hpp"
 #include "auger/stats/distributions.hpp"
 #include "auger/stats/optimize.hpp"
@@ -950,53 +951,26 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
 
   // ---- (4b) the reduced model judged against the DEM sweep runs (issue #7: the DEM is the measurement) -----------
   {
-    md << "## 4b. Where the reduced model departs from the DEM\n\n";
-    const auto* reduced_model = dynamic_cast<const ReducedEvaluator*>(reduced_ev.get());
-    std::vector<calib::DemObservation> held_out;
-    for (std::size_t i = 0; i < dem_speeds.size(); ++i) {
-      if (std::isnan(dem_flow[i])) continue;
-      calib::DemObservation o;
-      o.speed_rpm = dem_speeds[i];
-      o.mass_flow_kg_s = dem_flow[i];
-      held_out.push_back(o);
-    }
+    std::vector<SweepObservation> runs;
+    for (std::size_t i = 0; i < dem_speeds.size(); ++i)
+      if (!std::isnan(dem_flow[i])) runs.push_back({dem_speeds[i], dem_flow[i], dem_ci[i]});
     const bool verification_in_sweep = std::find(dem_speeds.begin(), dem_speeds.end(), target_rpm) != dem_speeds.end();
-    if (std::isfinite(out.dem_kg_s) && out.dem_kg_s > 0 && !verification_in_sweep) {  // the verification run at its speed
-      calib::DemObservation o;
-      o.speed_rpm = target_rpm;
-      o.mass_flow_kg_s = out.dem_kg_s;
-      held_out.push_back(o);
+    if (std::isfinite(out.dem_kg_s) && out.dem_kg_s > 0 && !verification_in_sweep)  // the verification run at its speed
+      runs.push_back({target_rpm, out.dem_kg_s, out.ci95_kg_s});
+    std::optional<calib::ReducedModelCard> judged;
+    if (const auto* reduced_model = dynamic_cast<const ReducedEvaluator*>(reduced_ev.get())) {
+      EvaluationInput in;
+      in.case_id = card.case_id();
+      in.parameters = camp.calibrated;
+      in.speed_rpm = target_rpm;
+      judged.emplace();
+      judged->name = "reduced model at the calibrated point";
+      judged->parameters = reduced_model->parameters_for(in);
     }
-    Json dj;
-    if (reduced_model == nullptr) {
-      md << "Not judged: the campaign ran on the DEM backend, so there is no reduced model to judge.\n\n";
-      dj["judged"] = false;
-    } else {
-      try {
-        EvaluationInput in;
-        in.case_id = card.case_id();
-        in.parameters = camp.calibrated;
-        in.speed_rpm = target_rpm;
-        calib::ReducedModelCard judged;
-        judged.name = "reduced model at the calibrated point";
-        judged.parameters = reduced_model->parameters_for(in);
-        const auto j = calib::judge_reduced_against_truth(judged, held_out, {}, "DEM sweep runs");
-        dj = {{"judged", true}, {"selected", j.selected}, {"base", {{"rmse", j.base_rmse}, {"loo_rmse", j.base_loo_rmse}}},
-              {"extended", {{"rmse", j.extended_rmse}, {"loo_rmse", j.extended_loo_rmse}}},
-              {"gain", {{"loo_rmse_reduction_percent", io::json_number(j.loo_rmse_reduction_percent)}}}};
-        md << "The DEM sweep and verification runs (" << held_out.size() << " runs, none used to calibrate the reduced model) are the "
-           << "measurement. Selected mechanism: **" << j.selected << "**; RMSE " << fmt(j.base_rmse, 3) << " → "
-           << fmt(j.extended_rmse, 3) << " kg/s, leave-one-out RMSE " << fmt(j.base_loo_rmse, 3) << " → "
-           << fmt(j.extended_loo_rmse, 3) << " kg/s.\n\n";
-        for (const auto& line : j.summary) md << "- " << line << "\n";
-        md << "\n";
-      } catch (const auger::Error& e) {
-        md << "Not judged: " << e.what() << " (more DEM sweep speeds with --dem-rpm make the analysis possible).\n\n";
-        dj = {{"judged", false}, {"reason", e.what()}};
-        out.notes.push_back(std::string("reduced model not judged against the DEM: ") + e.what());
-      }
-    }
-    summary["discrepancy"] = dj;
+    const auto verdict = judge_sweep_discrepancy(judged ? &*judged : nullptr, runs);
+    md << verdict.markdown;
+    summary["discrepancy"] = verdict.json;
+    out.notes.insert(out.notes.end(), verdict.notes.begin(), verdict.notes.end());
   }
 
   // ---- (5) the study's printed tables, re-analysed ----------------------------------------------------------------

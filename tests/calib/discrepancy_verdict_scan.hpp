@@ -17,7 +17,7 @@ namespace auger::test::independent {
 struct CaseTally {
   Case c;
   int seeds = 0, right = 0;
-  std::map<std::string, int> verdicts;  ///< "none", "explained:<name>", "ambiguous", "unexplained"
+  std::map<std::string, int> verdicts;  ///< "none", "explained:<family>[/<shaped member>]", "ambiguous", "unexplained"
   std::vector<std::uint64_t> wrong_seeds;
 };
 
@@ -39,10 +39,12 @@ inline bool is_right(const Case& c, const calib::DiscrepancyReport& r) {
 }
 
 inline std::string verdict_key(const calib::DiscrepancyReport& r) {
-  return r.verdict == calib::Verdict::explained ? "explained:" + r.selected : calib::to_string(r.verdict);
+  if (r.verdict != calib::Verdict::explained) return calib::to_string(r.verdict);
+  return "explained:" + r.selected + (r.selected_member == r.selected ? "" : "/" + r.selected_member);
 }
 
-inline CaseTally scan_case(std::size_t case_index, int seeds, std::uint64_t base, std::ostream* log = nullptr) {
+inline CaseTally scan_case(std::size_t case_index, int seeds, std::uint64_t base, std::ostream* log = nullptr,
+                           bool log_parameters = false) {
   CaseTally t;
   t.c = verdict_cases().at(case_index);
   for (int i = 0; i < seeds; ++i) {
@@ -61,7 +63,13 @@ inline CaseTally scan_case(std::size_t case_index, int seeds, std::uint64_t base
         for (const auto& c : r.candidates)
           if (c.applicable && c.name != "none")
             *log << " | " << c.name << (c.passes_threshold ? " thr" : "") << (c.unidentified.empty() ? "" : " unid")
-                 << (c.checks.all_pass ? "" : " fails " + c.checks.failed_text()) << " dAICc " << c.delta_aicc;
+                 << (c.checks.all_pass ? "" : " fails " + c.checks.failed_text()) << " dAICc " << c.delta_aicc
+                 << (c.superseded ? " superseded" : "");
+        if (log_parameters)
+          for (const auto& c : r.candidates)
+            if (c.applicable && c.family != c.name)
+              for (const auto& p : c.parameters)
+                *log << " | " << c.name << "." << p.name << " " << p.estimate << " [" << p.ci_low << ", " << p.ci_high << "]";
         *log << "\n";
       }
     }

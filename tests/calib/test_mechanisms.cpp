@@ -2,6 +2,8 @@
 // mechanism's equation against direct evaluation, applicability rules; the reduced-model hooks.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 #include "auger/calib/discrepancy_model.hpp"
@@ -30,7 +32,8 @@ TEST(Mechanisms, SmoothHingeLimits) {
 TEST(Mechanisms, EquationsMatchDirectEvaluation) {
   const auto data = auger::test::synthetic_data({}, 1);
   const auto lib = standard_mechanisms(data);
-  ASSERT_EQ(lib.size(), standard_mechanism_names().size());
+  // The six families plus the two shaped members (intake_saturation_shaped, centrifugal_rolloff_shaped).
+  ASSERT_EQ(lib.size(), standard_mechanism_names().size() + 2);
   const Eigen::VectorXd q = data.baseline_kg_s;
   double h_mean = 0;
   for (double h : data.covariate("hopper_level_m")->values) h_mean += h / static_cast<double>(data.size());
@@ -39,6 +42,8 @@ TEST(Mechanisms, EquationsMatchDirectEvaluation) {
     if (m->name() == "clearance_backflow") theta = Eigen::VectorXd::Constant(1, 0.03);
     if (m->name() == "intake_saturation") theta = Eigen::VectorXd::Constant(1, 0.2);
     if (m->name() == "centrifugal_rolloff") theta = Eigen::Vector2d(0.3, 0.8);
+    if (m->name() == "intake_saturation_shaped") theta = Eigen::VectorXd::Constant(1, 0.2);
+    if (m->name() == "centrifugal_rolloff_shaped") theta = Eigen::Vector2d(0.3, 0.8);
     if (m->name() == "bulk_density_drift") theta = Eigen::VectorXd::Constant(1, 0.1);
     if (m->name() == "moisture_cohesion") {
       EXPECT_FALSE(m->not_applicable_reason(data, BaselineFreedom::none).empty());  // no moisture column
@@ -52,9 +57,18 @@ TEST(Mechanisms, EquationsMatchDirectEvaluation) {
       if (m->name() == "clearance_backflow") expected = q(i) - 0.03;
       if (m->name() == "intake_saturation") expected = q(i) / (1 + 0.2 * q(i));
       if (m->name() == "centrifugal_rolloff") expected = q(i) * (1 - 0.3 * 0.5 * ((fr - 0.8) + std::hypot(fr - 0.8, 0.02)));
+      if (m->name() == "intake_saturation_shaped") expected = 1 / std::sqrt(1 / (q(i) * q(i)) + 0.2 * 0.2);
+      if (m->name() == "centrifugal_rolloff_shaped")
+        expected = q(i) * (1 - 0.3 * std::pow(0.5 * ((fr - 0.8) + std::hypot(fr - 0.8, 0.02)), 2));
       if (m->name() == "bulk_density_drift")
         expected = q(i) * (1 + 0.1 * (data.covariate("hopper_level_m")->values[static_cast<std::size_t>(i)] - h_mean));
       EXPECT_NEAR(out(i), expected, 1e-14) << m->name() << " row " << i;
+    }
+    // A shaped member belongs to a family of the library and counts its chosen exponent as a parameter.
+    if (m->family() != m->name()) {
+      EXPECT_EQ(m->chosen_shape_parameters(), 1) << m->name();
+      const auto names = standard_mechanism_names();
+      EXPECT_EQ(std::count(names.begin(), names.end(), m->family()), 1);
     }
   }
   EXPECT_FALSE(lib[1]->not_applicable_reason(data, BaselineFreedom::offset).empty());  // leak aliased with offset

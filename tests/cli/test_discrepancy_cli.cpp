@@ -73,7 +73,7 @@ TEST(DiscrepancyCli, FindsAPlantedLeakAndReportsJson) {
   EXPECT_TRUE(j["nonparametric"].is_null());
   EXPECT_TRUE(j["baseline_checks"].contains("checks"));
   EXPECT_FALSE(j["baseline_checks"]["all_pass"].get<bool>());
-  ASSERT_EQ(j["candidates"].size(), 6u);
+  ASSERT_EQ(j["candidates"].size(), 8u);  // six families, two of them with a shaped member
   for (const auto& c : j["candidates"]) {
     for (const char* k : {"effect", "parameters", "rmse", "loo_rmse", "aicc", "delta_aicc", "p_value"}) EXPECT_TRUE(c.contains(k)) << k;
     if (c["effect"] == "clearance_backflow") {

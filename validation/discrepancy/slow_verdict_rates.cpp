@@ -3,7 +3,8 @@
 // effects unexplained or ambiguous >= 80 %, false alarms <= 5 % with iid noise and <= 15 % with AR(1) rho = 0.6.
 // Seeds: ACCEPTANCE base 500000 (the rules were fixed on TUNING base 1000 before this scan was first run);
 // the measured tallies are in docs/discrepancy.md.
-// AUGER_VERDICT_SCAN_BASE / AUGER_VERDICT_SCAN_SEEDS override them (tuning runs only).
+// AUGER_VERDICT_SCAN_BASE / AUGER_VERDICT_SCAN_SEEDS override them (tuning runs only); AUGER_SCAN_VERBOSE=1 lists the
+// wrong seeds (AUGER_SCAN_VERBOSE_PARAMETERS=1 adds the shaped members' estimates).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -22,7 +23,7 @@ TEST(DiscrepancyVerdictRates, IndependentGeneratorsMeetTheTargets) {
   std::ostream* log = std::getenv("AUGER_SCAN_VERBOSE") ? &std::cerr : nullptr;
   const auto cases = verdict_cases();
   for (std::size_t k = 0; k < cases.size(); ++k) {
-    const auto t = scan_case(k, seeds, base, log);
+    const auto t = scan_case(k, seeds, base, log, std::getenv("AUGER_SCAN_VERBOSE_PARAMETERS") != nullptr);
     std::cout << t << "\n" << std::flush;
     const double rate = static_cast<double>(t.right) / t.seeds;
     switch (t.c.expect) {

@@ -52,10 +52,14 @@ struct DiscrepancyOptions {
 /// One fit (baseline or baseline + mechanism) and its error measures.
 struct CandidateResult {
   std::string name, explanation;
+  std::string family;  ///< the mechanism family (name, or the nested member's name for a shaped member)
+  /// Another member of the same family represents it in the verdict (docs/discrepancy.md "Families"); never chosen.
+  bool superseded = false;
   bool applicable = true;
   std::string not_applicable_reason;
-  int k = 0;                     ///< fitted parameters in all (freedom + mechanism)
+  int k = 0;                     ///< fitted parameters in all (freedom + mechanism + chosen shape)
   int mechanism_parameters = 0;
+  int chosen_shape_parameters = 0;  ///< a shaped member's exponent chosen from {1, 2}: counted in k
   std::vector<ParameterEstimate> parameters;  ///< freedom parameters first (scale, offset), then the mechanism's
   double rss = 0, rmse = 0, bias = 0;         ///< bias = mean(measured - predicted)
   double aicc = 0, delta_aicc = 0;            ///< delta = AICc(baseline) - AICc(this): positive is better
@@ -103,8 +107,9 @@ struct DiscrepancyReport {
   std::vector<CandidateResult> candidates;  ///< every mechanism including `none` (index 0)
   std::size_t chosen = 0;        ///< index into candidates: the explaining mechanism, else 0 (`none`)
   Verdict verdict = Verdict::none;
-  std::string selected;          ///< the mechanism when the verdict is `explained`, else empty
-  std::vector<std::string> ambiguous_with;  ///< the tied mechanisms when `ambiguous` (best first)
+  std::string selected;          ///< the mechanism (family) when the verdict is `explained`, else empty
+  std::string selected_member;   ///< the family member that explains (e.g. intake_saturation_shaped), else empty
+  std::vector<std::string> ambiguous_with;  ///< the tied mechanism families when `ambiguous` (best first)
   std::string separating_measurement;       ///< when `ambiguous`: what to measure to tell them apart
   std::string what_is_wrong;                ///< when `unexplained`: size and where in speed / time
   GpDiscrepancy gp;                         ///< when `unexplained`: the non-parametric discrepancy

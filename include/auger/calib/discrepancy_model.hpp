@@ -56,11 +56,13 @@ struct ReducedModelJudgement {
 
 /// Treats the DEM runs `held_out` (speeds the card was not calibrated on; mass_flow_kg_s and speed_rpm used, other
 /// outputs ignored) as measured data and runs the discrepancy analysis with the card's steady state as the baseline;
-/// the selected mechanism is then refitted inside the reduced model. `source` names the runs in messages.
+/// the selected mechanism is then refitted inside the reduced model. `source` names the runs in messages; `std_kg_s`
+/// (empty, or one per run) becomes the std_kg_s column (error bars only).
 /// Throws InputError when the runs cannot support the analysis (fewer than 3 runs, a single speed, a NaN or negative
 /// flow), ModelError/NumericalError from the model.
 ReducedModelJudgement judge_reduced_against_truth(const ReducedModelCard& card, const std::vector<DemObservation>& held_out,
                                                   const DiscrepancyOptions& options = {},
-                                                  const std::string& source = "held-out DEM runs");
+                                                  const std::string& source = "held-out DEM runs",
+                                                  const std::vector<double>& std_kg_s = {});
 
 }  // namespace auger::calib

@@ -7,11 +7,16 @@
 //   centrifugal_rolloff  Q = q (1 - k smax(Fr - Fr_c)), Fr = w^2 R/g (powder rides with the screw above Fr_c)
 //   bulk_density_drift   Q = q (1 + b (h - h_mean)) or (1 + b (t - t_mean))   (needs hopper_level_m or time_s)
 //   moisture_cohesion    Q = q (1 + c (w - w_mean))                (needs moisture_percent)
+// and two shaped members of the speed families (reported under the family's name, docs/discrepancy.md "Families"),
+// each with its shape exponent chosen from {1, 2} (the choice counts as one parameter in AICc):
+//   intake_saturation_shaped   Q^-2 = q^-2 + Q_max^-2           (family Q^-m = q^-m + Q_max^-m; m = 1 the nested form)
+//   centrifugal_rolloff_shaped Q = q (1 - k smax(Fr - Fr_c)^2)   (family exponent p; p = 1 the nested kink)
 // Physics: Roberts, Powder Technol. 104 (1999) 56-67 (volumetric efficiency eta = tan(lambda)/(tan(lambda)+tan(alpha)),
 // falling as the bulk rotates with the screw); Owen & Cleary, Powder Technol. 193 (2009) 274-288 (throughput vs speed
 // and clearance). See docs/discrepancy.md.
 #include <Eigen/Dense>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -50,6 +55,18 @@ class Mechanism {
  public:
   virtual ~Mechanism() = default;
   virtual std::string name() const = 0;
+  /// The family the mechanism belongs to: its own name, or for a shaped member the nested member's name. Members of a
+  /// family count once in the verdict and are reported under the family's name.
+  virtual std::string family() const { return name(); }
+  /// Shape parameters chosen from a discrete set rather than fitted (0 for a family's nested member, 1 for a shaped
+  /// member whose exponent was chosen from {1, 2}); counted in k for AICc and the F test. A shaped member explains only
+  /// when the likelihood-ratio interval of its exponent excludes the nested value (docs/discrepancy.md "Families").
+  virtual int chosen_shape_parameters() const { return 0; }
+  /// Predicted response of the auxiliary columns `fill` and `torque_Nm` to the mechanism: the slope of the relative
+  /// column (value / its mean) against the mechanism's flow ratio Q/q over the rows. 1 when the flights carry less
+  /// powder in proportion to the lost flow (intake saturation: under-filled flights), 0 when the flights stay as full
+  /// as the baseline's (roll-off, clearance leak); nullopt when the mechanism predicts nothing about them.
+  virtual std::optional<double> fill_response() const { return std::nullopt; }
   /// One line of physics, for reports.
   virtual std::string explanation() const = 0;
   virtual std::vector<MechanismParameter> parameters() const = 0;
