@@ -55,9 +55,11 @@ ResidualCheck agreement(const std::string& name, const Eigen::VectorXd& column, 
 std::vector<ResidualCheck> auxiliary_agreement_checks(const MeasuredData& data, const Eigen::VectorXd& flow_ratio,
                                                       double predicted_slope) {
   std::vector<ResidualCheck> out;
-  for (const auto& [column, check] : {std::pair{fill_column, "fill_agreement"}, std::pair{torque_column, "torque_agreement"}})
+  for (const auto& [column, check] :
+       {std::pair{fill_column, "fill_agreement"}, std::pair{torque_column, "torque_agreement"}})
     if (const auto* c = data.covariate(column)) {
-      const Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(c->values.data(), static_cast<Eigen::Index>(c->values.size()));
+      const Eigen::VectorXd x =
+          Eigen::Map<const Eigen::VectorXd>(c->values.data(), static_cast<Eigen::Index>(c->values.size()));
       out.push_back(agreement(check, x, data.speed_rpm, flow_ratio, predicted_slope));
     }
   return out;

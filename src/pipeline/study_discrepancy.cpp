@@ -42,8 +42,8 @@ io::Json untestable_mechanisms(const std::vector<SweepObservation>& runs, const 
     const int k = kf + static_cast<int>(m->parameters().size()) + m->chosen_shape_parameters();
     std::string why = m->not_applicable_reason(d, options.freedom);
     if (why.empty() && n < k + 3)
-      why = "needs at least " + std::to_string(k + 3) + " runs (its " + std::to_string(k) + " parameters + 3), the sweep has " +
-            std::to_string(n);
+      why = "needs at least " + std::to_string(k + 3) + " runs (its " + std::to_string(k) +
+            " parameters + 3), the sweep has " + std::to_string(n);
     if (!why.empty()) out.push_back({{"mechanism", m->name()}, {"family", m->family()}, {"reason", why}});
   }
   return out;
@@ -63,9 +63,14 @@ StudyDiscrepancy judge_sweep_discrepancy(const calib::ReducedModelCard* card, co
   const auto speeds = distinct_speeds(runs);
   std::ostringstream md;
   md << "## 4b. Where the reduced model departs from the DEM\n\n";
-  out.json = {{"judged", false},     {"verdict", nullptr},         {"selected", nullptr},
-              {"selected_member", nullptr}, {"ambiguous_with", io::Json::array()}, {"runs", runs.size()},
-              {"speeds_rpm", speeds}, {"untestable", untestable_mechanisms(runs, options)}};
+  out.json = {{"judged", false},
+              {"verdict", nullptr},
+              {"selected", nullptr},
+              {"selected_member", nullptr},
+              {"ambiguous_with", io::Json::array()},
+              {"runs", runs.size()},
+              {"speeds_rpm", speeds},
+              {"untestable", untestable_mechanisms(runs, options)}};
   if (card == nullptr) {
     const std::string why = "the campaign ran on the DEM backend, so there is no reduced model to judge";
     out.json["reason"] = why;
@@ -97,9 +102,11 @@ StudyDiscrepancy judge_sweep_discrepancy(const calib::ReducedModelCard* card, co
     out.json["ambiguous_with"] = rep.ambiguous_with;
     out.json["separating_measurement"] =
         rep.verdict == calib::Verdict::ambiguous ? io::Json(rep.separating_measurement) : io::Json(nullptr);
-    out.json["what_is_wrong"] = rep.verdict == calib::Verdict::unexplained ? io::Json(rep.what_is_wrong) : io::Json(nullptr);
+    out.json["what_is_wrong"] =
+        rep.verdict == calib::Verdict::unexplained ? io::Json(rep.what_is_wrong) : io::Json(nullptr);
     out.json["base"] = {{"rmse", io::json_number(j.base_rmse)}, {"loo_rmse", io::json_number(j.base_loo_rmse)}};
-    out.json["extended"] = {{"rmse", io::json_number(j.extended_rmse)}, {"loo_rmse", io::json_number(j.extended_loo_rmse)}};
+    out.json["extended"] = {{"rmse", io::json_number(j.extended_rmse)},
+                            {"loo_rmse", io::json_number(j.extended_loo_rmse)}};
     out.json["gain"] = {{"loo_rmse_reduction_percent", io::json_number(j.loo_rmse_reduction_percent)}};
     out.json["in_model"] = {{"available", j.embedded.available}, {"note", j.embedded.note}};
     out.json["summary"] = j.summary;
@@ -114,8 +121,8 @@ StudyDiscrepancy judge_sweep_discrepancy(const calib::ReducedModelCard* card, co
       md << " between " << names << "; to separate them: " << rep.separating_measurement;
     }
     if (rep.verdict == calib::Verdict::unexplained) md << ": " << rep.what_is_wrong;
-    md << ". RMSE " << fmt(j.base_rmse, 3) << " → " << fmt(j.extended_rmse, 3) << " kg/s, " << rep.loo_scheme << " RMSE "
-       << fmt(j.base_loo_rmse, 3) << " → " << fmt(j.extended_loo_rmse, 3) << " kg/s.";
+    md << ". RMSE " << fmt(j.base_rmse, 3) << " → " << fmt(j.extended_rmse, 3) << " kg/s, " << rep.loo_scheme
+       << " RMSE " << fmt(j.base_loo_rmse, 3) << " → " << fmt(j.extended_loo_rmse, 3) << " kg/s.";
     if (!out.json["untestable"].empty()) {
       md << " Not testable with these speeds:";
       for (const auto& u : out.json["untestable"])
@@ -125,10 +132,11 @@ StudyDiscrepancy judge_sweep_discrepancy(const calib::ReducedModelCard* card, co
     for (const auto& line : j.summary) md << "- " << line << "\n";
     md << "\n";
   } catch (const Error& e) {
-    const std::string why = std::string(e.what()) + " — " + std::to_string(runs.size()) + " DEM run(s) at " +
-                            std::to_string(speeds.size()) +
-                            " speed(s) cannot support the analysis (it needs at least 3 runs at 2 or more speeds, and a "
-                            "mechanism with k parameters k + 3 runs; add sweep speeds with --dem-rpm)";
+    const std::string why =
+        std::string(e.what()) + " — " + std::to_string(runs.size()) + " DEM run(s) at " +
+        std::to_string(speeds.size()) +
+        " speed(s) cannot support the analysis (it needs at least 3 runs at 2 or more speeds, and a "
+        "mechanism with k parameters k + 3 runs; add sweep speeds with --dem-rpm)";
     out.json["reason"] = why;
     out.notes.push_back("reduced model not judged against the DEM: " + why);
     md << "Not judged: " << why << ".\n\n";

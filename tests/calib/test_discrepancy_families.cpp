@@ -42,7 +42,8 @@ Columns saturated_sweeps(double m, std::uint64_t seed) {
 }
 
 MeasuredData with_fill(const Columns& c, const std::vector<double>& fill) {
-  return make_measured_data({{"rpm", c.rpm}, {"mass_flow_kg_s", c.flow}, {"sim", c.sim}, {"fill", fill}}, "sim", "families");
+  return make_measured_data({{"rpm", c.rpm}, {"mass_flow_kg_s", c.flow}, {"sim", c.sim}, {"fill", fill}}, "sim",
+                            "families");
 }
 
 MeasuredData flow_only(const Columns& c) {

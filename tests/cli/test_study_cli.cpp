@@ -84,12 +84,15 @@ TEST(StudyCli, QuickJobWritesTheSummaryTheIssueAsksFor) {
   // issue 7's study hook: the reduced model judged against the DEM runs (judged, or the reason why not)
   ASSERT_TRUE(j.contains("discrepancy"));
   const auto& dj = j.at("discrepancy");
+  for (const char* k : {"verdict", "selected", "ambiguous_with", "runs", "speeds_rpm", "untestable"}) EXPECT_TRUE(dj.contains(k)) << k;
   if (dj.at("judged").get<bool>()) {
-    EXPECT_TRUE(dj.contains("selected"));
     EXPECT_TRUE(dj.at("gain").contains("loo_rmse_reduction_percent"));
   } else {
-    EXPECT_FALSE(dj.at("reason").get<std::string>().empty());
+    // quick: two DEM speeds cannot support the analysis; the verdict is null and the reason says what is needed
+    EXPECT_TRUE(dj.at("verdict").is_null());
+    EXPECT_NE(dj.at("reason").get<std::string>().find("--dem-rpm"), std::string::npos) << dj.at("reason");
   }
+  EXPECT_NE(slurp(d / "report" / "summary.md").find("## 4b. Where the reduced model departs from the DEM"), std::string::npos);
   for (const char* f : {"summary.md", "bulk_density.json", "speed_sweep.csv", "campaign/campaign.json", "reference_study/summary.md",
                         "verification/run.json"})
     EXPECT_TRUE(std::filesystem::exists(d / "report" / f)) << f;

@@ -15,8 +15,8 @@ inline constexpr std::string_view fill_column = "fill";
 inline constexpr std::string_view torque_column = "torque_Nm";
 
 /// For each of `fill` and `torque_Nm` present in `data`: the least-squares coefficient b of the mechanism's flow ratio
-/// Q/q per row (`flow_ratio`) in column / its mean = a + c z + b Q/q (z the standardised speed: a straight line in speed
-/// stands in for the baseline's own change of fill or torque with speed), against the predicted `predicted_slope`
+/// Q/q per row (`flow_ratio`) in column / its mean = a + c z + b Q/q (z the standardised speed: a straight line in
+/// speed stands in for the baseline's own change of fill or torque with speed), against the predicted `predicted_slope`
 /// (Mechanism::fill_response): t = (b - predicted) / se(b) on n - 3 df. Named `fill_agreement` and `torque_agreement`;
 /// unavailable (with a note) with fewer than 5 rows or when Q/q is a straight line in speed. The torque is taken to
 /// follow the mass of powder in the flights at a given speed, as the fill does.
