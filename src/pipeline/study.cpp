@@ -967,9 +967,10 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
       judged->name = "reduced model at the calibrated point";
       judged->parameters = reduced_model->parameters_for(in);
     }
-    const auto verdict = judge_sweep_discrepancy(judged ? &*judged : nullptr, runs);
+    io::Json dj;
+    const auto verdict = judge_sweep_discrepancy(judged ? &*judged : nullptr, runs, dj);
     md << verdict.markdown;
-    summary["discrepancy"] = verdict.json;
+    summary["discrepancy"] = dj;
     out.notes.insert(out.notes.end(), verdict.notes.begin(), verdict.notes.end());
   }
 

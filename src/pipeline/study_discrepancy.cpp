@@ -17,6 +17,7 @@ constexpr double kZ975 = 1.959964;  ///< normal 97.5 % quantile: 95 % CI half-wi
 
 std::vector<double> distinct_speeds(const std::vector<SweepObservation>& runs) {
   std::vector<double> s;
+  s.reserve(runs.size());
   for (const auto& r : runs) s.push_back(r.speed_rpm);
   std::sort(s.begin(), s.end());
   s.erase(std::unique(s.begin(), s.end(), [](double a, double b) { return std::abs(a - b) < 1e-6; }), s.end());
@@ -58,22 +59,22 @@ std::string speeds_text(const std::vector<double>& speeds) {
 }  // namespace
 
 StudyDiscrepancy judge_sweep_discrepancy(const calib::ReducedModelCard* card, const std::vector<SweepObservation>& runs,
-                                         const calib::DiscrepancyOptions& options) {
+                                         io::Json& json, const calib::DiscrepancyOptions& options) {
   StudyDiscrepancy out;
   const auto speeds = distinct_speeds(runs);
   std::ostringstream md;
   md << "## 4b. Where the reduced model departs from the DEM\n\n";
-  out.json = {{"judged", false},
-              {"verdict", nullptr},
-              {"selected", nullptr},
-              {"selected_member", nullptr},
-              {"ambiguous_with", io::Json::array()},
-              {"runs", runs.size()},
-              {"speeds_rpm", speeds},
-              {"untestable", untestable_mechanisms(runs, options)}};
+  json = {{"judged", false},
+          {"verdict", nullptr},
+          {"selected", nullptr},
+          {"selected_member", nullptr},
+          {"ambiguous_with", io::Json::array()},
+          {"runs", runs.size()},
+          {"speeds_rpm", speeds},
+          {"untestable", untestable_mechanisms(runs, options)}};
   if (card == nullptr) {
     const std::string why = "the campaign ran on the DEM backend, so there is no reduced model to judge";
-    out.json["reason"] = why;
+    json["reason"] = why;
     md << "Not judged: " << why << ".\n\n";
     out.markdown = md.str();
     return out;
@@ -93,23 +94,22 @@ StudyDiscrepancy judge_sweep_discrepancy(const calib::ReducedModelCard* card, co
   try {
     const auto j = calib::judge_reduced_against_truth(*card, held_out, options, "DEM sweep runs", sd);
     const auto& rep = j.report;
-    out.json["judged"] = true;
-    out.json["verdict"] = j.verdict;
+    json["judged"] = true;
+    json["verdict"] = j.verdict;
     if (rep.verdict == calib::Verdict::explained) {
-      out.json["selected"] = rep.selected;
-      out.json["selected_member"] = rep.selected_member;
+      json["selected"] = rep.selected;
+      json["selected_member"] = rep.selected_member;
     }
-    out.json["ambiguous_with"] = rep.ambiguous_with;
-    out.json["separating_measurement"] =
+    json["ambiguous_with"] = rep.ambiguous_with;
+    json["separating_measurement"] =
         rep.verdict == calib::Verdict::ambiguous ? io::Json(rep.separating_measurement) : io::Json(nullptr);
-    out.json["what_is_wrong"] =
+    json["what_is_wrong"] =
         rep.verdict == calib::Verdict::unexplained ? io::Json(rep.what_is_wrong) : io::Json(nullptr);
-    out.json["base"] = {{"rmse", io::json_number(j.base_rmse)}, {"loo_rmse", io::json_number(j.base_loo_rmse)}};
-    out.json["extended"] = {{"rmse", io::json_number(j.extended_rmse)},
-                            {"loo_rmse", io::json_number(j.extended_loo_rmse)}};
-    out.json["gain"] = {{"loo_rmse_reduction_percent", io::json_number(j.loo_rmse_reduction_percent)}};
-    out.json["in_model"] = {{"available", j.embedded.available}, {"note", j.embedded.note}};
-    out.json["summary"] = j.summary;
+    json["base"] = {{"rmse", io::json_number(j.base_rmse)}, {"loo_rmse", io::json_number(j.base_loo_rmse)}};
+    json["extended"] = {{"rmse", io::json_number(j.extended_rmse)}, {"loo_rmse", io::json_number(j.extended_loo_rmse)}};
+    json["gain"] = {{"loo_rmse_reduction_percent", io::json_number(j.loo_rmse_reduction_percent)}};
+    json["in_model"] = {{"available", j.embedded.available}, {"note", j.embedded.note}};
+    json["summary"] = j.summary;
     md << "The " << runs.size() << " DEM runs at " << speeds_text(speeds)
        << " (none used to calibrate the reduced model) are the measurement, the reduced model's steady state the "
           "baseline. Verdict: **"
@@ -123,9 +123,9 @@ StudyDiscrepancy judge_sweep_discrepancy(const calib::ReducedModelCard* card, co
     if (rep.verdict == calib::Verdict::unexplained) md << ": " << rep.what_is_wrong;
     md << ". RMSE " << fmt(j.base_rmse, 3) << " → " << fmt(j.extended_rmse, 3) << " kg/s, " << rep.loo_scheme
        << " RMSE " << fmt(j.base_loo_rmse, 3) << " → " << fmt(j.extended_loo_rmse, 3) << " kg/s.";
-    if (!out.json["untestable"].empty()) {
+    if (!json["untestable"].empty()) {
       md << " Not testable with these speeds:";
-      for (const auto& u : out.json["untestable"])
+      for (const auto& u : json["untestable"])
         md << " " << u.at("mechanism").get<std::string>() << " (" << u.at("reason").get<std::string>() << ");";
     }
     md << "\n\n";
@@ -137,7 +137,7 @@ StudyDiscrepancy judge_sweep_discrepancy(const calib::ReducedModelCard* card, co
         std::to_string(speeds.size()) +
         " speed(s) cannot support the analysis (it needs at least 3 runs at 2 or more speeds, and a "
         "mechanism with k parameters k + 3 runs; add sweep speeds with --dem-rpm)";
-    out.json["reason"] = why;
+    json["reason"] = why;
     out.notes.push_back("reduced model not judged against the DEM: " + why);
     md << "Not judged: " << why << ".\n\n";
   }

@@ -21,18 +21,17 @@ struct SweepObservation {
 };
 
 struct StudyDiscrepancy {
-  /// `judged`, `verdict` (null when not judged), `selected` (the mechanism family when explained, else null),
-  /// `selected_member`, `ambiguous_with`, `separating_measurement`, `what_is_wrong`, `runs`, `speeds_rpm`,
-  /// `untestable` [{mechanism, reason}], and when judged `base`, `extended`, `gain`, `in_model`, `summary`;
-  /// `reason` when not judged.
-  io::Json json;
   std::string markdown;            ///< section heading and one paragraph (plus the analysis' sentences as a list)
   std::vector<std::string> notes;  ///< for the study's notes (why not judged)
 };
 
-/// Runs the analysis of `card` (nullptr: the campaign has no reduced model, nothing is judged) against `runs`.
-/// The CI half-widths become std_kg_s = CI / 1.96 (error bars only; the fits are unweighted) when every run has one.
+/// Runs the analysis of `card` (nullptr: the campaign has no reduced model, nothing is judged) against `runs` and
+/// writes summary.json's `discrepancy` entry into `json`: `judged`, `verdict` (null when not judged), `selected` (the
+/// mechanism family when explained, else null), `selected_member`, `ambiguous_with`, `separating_measurement`,
+/// `what_is_wrong`, `runs`, `speeds_rpm`, `untestable` [{mechanism, family, reason}], and when judged `base`,
+/// `extended`, `gain`, `in_model`, `summary`; `reason` when not judged. The CI half-widths become std_kg_s = CI / 1.96
+/// (error bars only; the fits are unweighted) when every run has one.
 StudyDiscrepancy judge_sweep_discrepancy(const calib::ReducedModelCard* card, const std::vector<SweepObservation>& runs,
-                                         const calib::DiscrepancyOptions& options = {});
+                                         io::Json& json, const calib::DiscrepancyOptions& options = {});
 
 }  // namespace auger::pipeline
