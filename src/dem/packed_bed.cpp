@@ -59,6 +59,7 @@ std::unique_ptr<Simulation> make_packed_bed_simulation(const PackedBedSpec& spec
   settings.time_step_s = spec.time_step_s;
   settings.skin_m = spec.skin_m;
   settings.parallel_threshold = spec.parallel_threshold;
+  settings.adaptive_threads = false;  // the benchmark times a fixed thread count, as LAMMPS runs a fixed rank count
   settings.keep_pair_forces = spec.keep_pair_forces;
   settings.model.normal = spec.model == PackedBedModel::jkr ? NormalLaw::jkr : NormalLaw::hertz;
   settings.model.damping = DampingLaw::restitution_elastic;
