@@ -1,5 +1,6 @@
 """auger.dem reads the DEM run records shipped with the reduced cards (models/reduced/truth/full_conveyor): run.json
 against run.csv of the same run, and the windowed start-up against an independent average of samples.csv."""
+import json
 import math
 import os
 
@@ -34,7 +35,8 @@ def test_record_columns_equal_the_run_csv():
 
 def test_records_make_one_table():
     table = auger.dem.read_records(run_dirs())
-    assert sorted(table["rpm"]) == [100.0, 140.0]
+    speeds = [json.load(open(os.path.join(d, "run.json")))["columns"]["rpm"] for d in run_dirs()]
+    assert len(speeds) >= 2 and sorted(table["rpm"]) == sorted(speeds)
     assert {"case", "mass_flow_kg_s", "friction_pp"} <= set(table.columns)
 
 
