@@ -55,7 +55,7 @@ auger_add_fuzzer(fuzz_discrepancy_data SOURCES ${_src}/calib/discrepancy_data.cp
 add_library(auger_fuzz_dem STATIC
   ${_src}/dem/checkpoint.cpp ${_src}/dem/simulation.cpp ${_src}/dem/pair_batch.cpp ${_src}/dem/neighbor_list.cpp
   ${_src}/dem/contact_model.cpp ${_src}/dem/contact_laws.cpp ${_src}/dem/contact/registry.cpp
-  ${_src}/dem/particles.cpp ${_src}/dem/walls.cpp)
+  ${_src}/dem/particles.cpp ${_src}/dem/walls.cpp ${_src}/dem/thread_governor.cpp)
 target_compile_options(auger_fuzz_dem PRIVATE -fsanitize=fuzzer-no-link)
 target_link_libraries(auger_fuzz_dem PUBLIC auger_fuzz_readers OpenMP::OpenMP_CXX)
 
@@ -78,7 +78,7 @@ auger_add_gc_fuzzer(fuzz_dem_case SOURCES ${_src}/pipeline/dem_case.cpp ${_src}/
                     ${_src}/dem/conveyor_walls.cpp ${_src}/dem/conveyor_sensors.cpp ${_src}/dem/conveyor_statistics.cpp
                     ${_src}/dem/sensors.cpp ${_src}/dem/insertion.cpp ${_src}/dem/helicoid.cpp ${_src}/dem/run_record.cpp
                     ${_src}/dem/size_distribution.cpp ${_src}/io/json.cpp ${_src}/core/text.cpp ${_src}/core/quantiles.cpp
-                    ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_vtk_stubs.cpp)
+                    ${_src}/core/progress.cpp ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_vtk_stubs.cpp)
 target_link_libraries(fuzz_dem_case PRIVATE auger_fuzz_dem)
 
 # The DEM engine's checkpoint reader.
