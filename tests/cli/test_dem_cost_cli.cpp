@@ -69,6 +69,11 @@ TEST(DemCostCli, EstimateOfASmallCaseMatchesTheRun) {
   const auto run = nlohmann::json::parse(r.out);
   const double spheres = run["mass_balance"]["inserted_count"].get<double>();
   EXPECT_NEAR(est["spheres"].get<double>(), spheres, 0.02 * spheres);
+#if defined(__SANITIZE_ADDRESS__)
+  // AddressSanitizer's shadow memory and quarantine triple the resident size (measured: estimate / peak 0.32 in the
+  // ASan build), so the memory model is only checked in builds without it.
+  GTEST_SKIP() << "memory check skipped under AddressSanitizer (sphere count checked above)";
+#endif
   // ru_maxrss (kB) of the largest child so far: the run must be the largest for the figure to be its own
   ASSERT_GT(after.ru_maxrss, before.ru_maxrss) << "the run's peak resident size is not above the earlier children's";
   const double peak_bytes = 1024.0 * static_cast<double>(after.ru_maxrss);
