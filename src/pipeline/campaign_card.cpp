@@ -79,12 +79,22 @@ io::TableSpec make_spec() {
   root.table(r);
 
   io::TableSpec v("verification", "Stage 5: runs at the optimum");
-  v.integer("replicates", 3, 1, 100, "verification runs (different seeds); their mean is compared with the target");
+  v.integer("replicates", 3, 1, 100, "verification runs (different seeds); their mean is compared with the target")
+      .string("case", std::string{}, {},
+              "DEM case of the verification and of the DEM sweep points (auger study), relative to this card's directory, "
+              "e.g. \"../cases/study_full.toml\" (\"\" = the [dem] case)")
+      .real("steady_revolutions", "", 0.0, 0.0, 1000.0,
+            "screw revolutions of steady flow wanted after the warm-up; run.duration_s = (warmup + steady) · 60 / rpm "
+            "(0 = the case's run.duration_s)")
+      .real("warmup_revolutions", "", 2.0, 0.0, 1000.0, "revolutions allowed for the start, before the steady ones");
   root.table(v);
 
   io::TableSpec w("speed_sweep", "Stage 6: the calibrated parameters at several speeds");
   w.reals("speeds_rpm", "r/min", std::vector<double>{60, 80, 100, 120, 140}, 1e-3, 1e4, "screw speeds (study: 60–140 r/min)")
-      .string("measured_csv", std::string{}, {}, "CSV beside the card with columns speed_rpm, mass_flow_kg_s (\"\" = none)");
+      .string("measured_csv", std::string{}, {}, "CSV beside the card with columns speed_rpm, mass_flow_kg_s (\"\" = none)")
+      .real("steady_revolutions", "", 0.0, 0.0, 1000.0,
+            "revolutions of steady flow of each DEM sweep run after its warm-up (0 = the case's run.duration_s)")
+      .real("warmup_revolutions", "", 2.0, 0.0, 1000.0, "revolutions allowed for the start of each DEM sweep run");
   root.table(w);
 
   io::TableSpec d("dem", "DEM backend only: the case every design point runs (its material card supplies the intrinsic properties)");
@@ -206,8 +216,12 @@ CampaignCard parse_campaign_card(const std::string& text, const std::string& sou
   c.model = r.string("model");
   c.alpha_out = r.real("alpha_out");
   c.solution_rule = r.string("solution_rule");
-  c.verification_replicates = static_cast<int>(root.table("verification").integer("replicates"));
+  const auto& v = root.table("verification");
+  c.verification_replicates = static_cast<int>(v.integer("replicates"));
+  if (!v.string("case").empty()) c.verification_case = model_file(source, v.string("case"));
+  c.verification_run_length = {v.real("warmup_revolutions"), v.real("steady_revolutions")};
   const auto& w = root.table("speed_sweep");
+  c.sweep_run_length = {w.real("warmup_revolutions"), w.real("steady_revolutions")};
   c.sweep_speeds_rpm = w.reals("speeds_rpm");
   if (!w.string("measured_csv").empty()) c.measured_sweep_csv = beside_card(source, w.string("measured_csv"), "speed_sweep.measured_csv");
   const auto& d = root.table("dem");

@@ -99,7 +99,24 @@ DemEvaluator::DemEvaluator(const fs::path& case_card, const std::vector<std::str
                            "\n--material--\n" + io::read_file(base_.material_source);
   std::ostringstream v;
   v << "dem-conveyor-1;case=" << sha256_hex(text) << ";scaling=" << scaling_.rule << ":" << hex(scaling_.original_radius_m);
-  version_ = v.str();
+  base_version_ = version_ = v.str();
+}
+
+double DemRunLength::duration_s(double speed_rpm) const {
+  if (!(std::abs(speed_rpm) > 0))
+    throw InputError("DEM evaluator", "a run length in revolutions needs a non-zero speed (got " + format_value(speed_rpm) + " r/min)",
+                     "give the run a speed, or a duration in seconds (steady_revolutions = 0)");
+  return (warmup_revolutions + steady_revolutions) * 60.0 / std::abs(speed_rpm);
+}
+
+void DemEvaluator::set_run_length(DemRunLength length) {
+  if (!(length.warmup_revolutions >= 0) || !(length.steady_revolutions >= 0))
+    throw InputError("DEM evaluator", "run length " + format_value(length.warmup_revolutions) + " + " +
+                                          format_value(length.steady_revolutions) + " revolutions",
+                     "give non-negative warm-up and steady revolutions");
+  run_length_ = length;
+  version_ = base_version_;
+  if (run_length_.active()) version_ += ";revolutions=" + hex(run_length_.warmup_revolutions) + "+" + hex(run_length_.steady_revolutions);
 }
 
 DemCase DemEvaluator::case_for(const EvaluationInput& input) const {
@@ -107,6 +124,11 @@ DemCase DemEvaluator::case_for(const EvaluationInput& input) const {
   auto& cc = c.conveyor;
   cc.seed = input.seed;
   cc.speed_rpm = input.speed_rpm;
+  if (run_length_.active()) {
+    cc.duration_s = run_length_.duration_s(input.speed_rpm);
+    // one-revolution batches: as many as the steady revolutions wanted (at least 2, at most the card's)
+    cc.batches = std::clamp<std::size_t>(static_cast<std::size_t>(run_length_.steady_revolutions), 2, std::max<std::size_t>(2, cc.batches));
+  }
   for (const auto& [name, value] : input.parameters) {
     if (name == "jkr_surface_energy") {
       double gamma = value;
@@ -141,6 +163,7 @@ EvaluationResult DemEvaluator::evaluate(const EvaluationInput& input) {
     ro.vtk_every = vtk_every_;
   }
   ro.progress = progress_;
+  ro.threads = threads_;
   const DemRunOutcome o = run_dem_case(c, ro);  // NumericalError (unstable step) → the runner's solver error
   const auto& r = o.result;
   EvaluationResult res;

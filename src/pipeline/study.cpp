@@ -4,6 +4,8 @@
 #include <cmath>
 #include <set>
 #include <sstream>
+#include <atomic>
+#include <thread>
 
 #include "auger/calib/discrepancy_model.hpp"
 #include "auger/core/error.hpp"
@@ -648,6 +650,14 @@ namespace auger::pipeline {
 
 namespace {
 
+/// A models-directory path as "cases/x.toml" (no machine path in the report); other paths as given.
+std::string model_relative(const fs::path& p) {
+  std::error_code ec;
+  const fs::path rel = fs::relative(fs::weakly_canonical(p, ec), fs::weakly_canonical(models_dir(), ec), ec);
+  if (!ec && !rel.empty() && *rel.begin() != "..") return rel.generic_string();
+  return p.generic_string();
+}
+
 Json number_map(const std::map<std::string, double>& m) {
   Json j = Json::object();
   for (const auto& [k, v] : m) j[k] = io::json_number(v);
@@ -682,8 +692,15 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   if (!fs::exists(case_path))
     throw InputError("auger study", "DEM case '" + case_path.string() + "' does not exist", "pass an existing case card with --case");
   card.dem_case = case_path;
+  // The verification and the DEM sweep: the card's [verification] case (the system that was measured: the
+  // hopper-fed full conveyor), unless --case or --quick names one case for everything.
+  const fs::path verification_case_path =
+      options.dem_case.empty() && !options.quick && !card.verification_case.empty() ? card.verification_case : case_path;
+  if (!fs::exists(verification_case_path))
+    throw InputError(campaign_path.string() + ": [verification] case", "case card '" + verification_case_path.string() + "' does not exist",
+                     "name an existing case card, e.g. \"../cases/study_full.toml\"");
   std::vector<double> dem_speeds = options.dem_sweep_rpm;
-  if (dem_speeds.empty()) dem_speeds = options.quick ? std::vector<double>{100, 140} : std::vector<double>{60, 100, 140};
+  if (dem_speeds.empty()) dem_speeds = options.quick ? std::vector<double>{100, 140} : card.sweep_speeds_rpm;
   const double target = card.target_mass_flow_kg_s, target_rpm = card.target_speed_rpm;
   out.measured_kg_s = target;
   out.measured_rpm = target_rpm;
@@ -778,7 +795,6 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
        << "![Response surface](campaign/response_surface_contour.png)\n\n";
 
   // ---- (3) verification on the DEM ------------------------------------------------------------------------------
-  DemEvaluator dem_ev(case_path, {}, {card.dem_cohesion_scaling, card.dem_original_radius_m});
   std::map<std::string, double> dem_point;  // what the DEM runs get: the calibrated values it has inputs for
   {
     const auto names = dem_parameter_names();
@@ -801,26 +817,130 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   vin.parameters = dem_point;
   vin.speed_rpm = target_rpm;
   vin.seed = mix_seed(card.seed ^ 0x5665726966ULL);
-  say("verification: DEM run at the optimum, " + fmt(target_rpm, 4) + " r/min (" + case_path.filename().string() + ")");
-  const DemCase vcase = dem_ev.case_for(vin);
+  // The verification and the DEM sweep run on the verification case (the hopper-fed full conveyor of the card's
+  // [verification] case; --case or --quick: that case), all at once: one pool of runs, the verification first
+  // (the longest), one run per core (more threads per run only when there are more cores than runs).
+  DemEvaluator verify_ev(verification_case_path, {}, {card.dem_cohesion_scaling, card.dem_original_radius_m});
+  DemEvaluator sweep_ev(verification_case_path, {}, {card.dem_cohesion_scaling, card.dem_original_radius_m});
+  if (!options.quick && options.dem_case.empty()) {
+    verify_ev.set_run_length(card.verification_run_length);
+    sweep_ev.set_run_length(card.sweep_run_length);
+  }
+  std::vector<EvaluationInput> sweep_inputs;
+  std::vector<std::size_t> sweep_index;  // sweep point of each sweep run
+  std::size_t verification_sweep_index = dem_speeds.size();  // the sweep point that is the verification run
+  for (std::size_t i = 0; i < dem_speeds.size(); ++i) {
+    if (dem_speeds[i] == target_rpm) {
+      verification_sweep_index = i;
+      continue;
+    }
+    EvaluationInput in = vin;
+    in.speed_rpm = dem_speeds[i];
+    in.seed = mix_seed(vin.seed + i + 1);
+    sweep_inputs.push_back(in);
+    sweep_index.push_back(i);
+  }
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const std::size_t tasks = 1 + sweep_inputs.size();
+  const int workers = std::max(1, std::min(cores, static_cast<int>(tasks)));
+  const int threads_per_run = std::max(1, cores / workers);
+  sweep_ev.set_threads(threads_per_run);
+  const DemCase vcase = verify_ev.case_for(vin);
+  say("verification: DEM run at the optimum, " + fmt(target_rpm, 4) + " r/min (" + verification_case_path.filename().string() +
+      (verify_ev.run_length().active() ? ", " + fmt(vcase.conveyor.duration_s, 4) + " s = " + fmt(verify_ev.run_length().warmup_revolutions, 3) +
+                                             " + " + fmt(verify_ev.run_length().steady_revolutions, 3) + " revolutions"
+                                       : std::string()) +
+      "); speed sweep: DEM at " + std::to_string(sweep_inputs.size()) + " more speeds; " + std::to_string(workers) + " run(s) at a time, " +
+      std::to_string(threads_per_run) + " thread(s) each");
   DemRunOptions vro;
   vro.out_dir = options.out_dir / "verification";
   vro.vtk_every = options.vtk_every;
+  vro.threads = threads_per_run;
   vro.progress = [&](const std::string& s) { say("verification: " + s); };
   PrefixedProgressSink verification_stages(options.progress_sink, "verification");
   if (options.progress_sink != nullptr) vro.progress_sink = &verification_stages;
-  const DemRunOutcome vrun = run_dem_case(vcase, vro);
+  RunnerOptions sweep_ro;
+  sweep_ro.cache_dir = options.out_dir / "cache";
+  sweep_ro.progress = [&](const std::string& s) { say(s); };
+  sweep_ro.progress_sink = options.progress_sink;
+  DemRunOutcome vrun;
+  std::vector<RunRecord> sweep_records(sweep_inputs.size());
+  std::vector<std::exception_ptr> errors(tasks);
+  std::atomic<std::size_t> next_task{0};
+  auto worker = [&] {
+    for (std::size_t t = next_task++; t < tasks; t = next_task++) {
+      try {
+        if (t == 0) {
+          vrun = run_dem_case(vcase, vro);
+        } else {
+          Runner runner(sweep_ev, sweep_ro);  // one point: its cache entry, its retries
+          sweep_records[t - 1] = runner.run({sweep_inputs[t - 1]}, "speed sweep (DEM, " + fmt(sweep_inputs[t - 1].speed_rpm, 4) + " r/min)").front();
+        }
+      } catch (...) {
+        errors[t] = std::current_exception();
+      }
+    }
+  };
+  {
+    std::vector<std::thread> pool;
+    for (int w = 1; w < workers; ++w) pool.emplace_back(worker);
+    worker();
+    for (auto& th : pool) th.join();
+  }
+  for (const auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  // ---- (4) speed sweep: the DEM runs ---------------------------------------------------------------------------
+  std::vector<double> dem_flow(dem_speeds.size(), std::nan("")), dem_ci(dem_speeds.size(), std::nan(""));
+  std::vector<double> dem_revolutions(dem_speeds.size(), std::nan(""));
+  for (std::size_t r = 0; r < sweep_records.size(); ++r) {
+    const std::size_t i = sweep_index[r];
+    if (!sweep_records[r].result.ok()) {
+      out.notes.push_back("DEM sweep point " + fmt(dem_speeds[i], 4) + " r/min failed: " + sweep_records[r].result.reason);
+      continue;
+    }
+    dem_flow[i] = sweep_records[r].result.mass_flow_kg_s;
+    const auto rj = Json::parse(sweep_records[r].result.record_json);
+    dem_ci[i] = rj.at("columns").at("mass_flow_ci_kg_s").is_number() ? rj.at("columns").at("mass_flow_ci_kg_s").get<double>() : std::nan("");
+    // steady revolutions after the truncation, as for the verification run: whole cycles (full conveyor) or the
+    // steady span (periodic slice)
+    const auto& ss = rj.at("steady_state");
+    const auto& cols = rj.at("columns");
+    if (ss.value("batch_unit", "") == "revolutions")
+      dem_revolutions[i] = ss.at("revolutions").get<double>() - ss.at("warmup_revolutions").get<double>();
+    else if (cols.at("duration_s").is_number() && cols.at("steady_start_s").is_number())
+      dem_revolutions[i] = (cols.at("duration_s").get<double>() - cols.at("steady_start_s").get<double>()) * std::abs(dem_speeds[i]) / 60.0;
+  }
   for (const auto& f : vrun.files) out.files.push_back(fs::relative(f, options.out_dir).string());
   out.dem_kg_s = vrun.result.mass_flow_kg_s;
   out.ci95_kg_s = vrun.result.mass_flow_ci_kg_s;
   out.relative_error = (out.dem_kg_s - target) / target;
+  const bool full_mode = vcase.conveyor.mode == dem::ConveyorMode::full;
+  // steady revolutions after the truncation: whole cycles (full conveyor) or the steady span in revolutions (slice)
+  const double verification_revolutions =
+      vrun.result.mass_flow.period_s > 0
+          ? static_cast<double>(vrun.result.mass_flow.cycles - vrun.result.mass_flow.warmup_cycles)
+          : (vrun.result.simulated_time_s - vrun.result.steady_start_s) * std::abs(target_rpm) / 60.0;
+  if (verification_sweep_index < dem_speeds.size()) {
+    dem_flow[verification_sweep_index] = out.dem_kg_s;
+    dem_ci[verification_sweep_index] = out.ci95_kg_s;
+    dem_revolutions[verification_sweep_index] = verification_revolutions;
+  }
   const bool steady = vrun.result.mass_flow.enough_data && 2 * vrun.result.mass_flow.warmup_samples <= vrun.result.samples.size();
   if (!steady) out.notes.push_back("the verification run reached no clear steady state (MSER-5 truncation past half the run); its mean is reported as is");
-  md << "## 3. Verification: DEM at the optimum\n\nMass flow " << fmt(out.dem_kg_s, 5) << " ± " << fmt(out.ci95_kg_s, 3)
-     << " kg/s (batch-means " << fmt(100 * vcase.conveyor.confidence, 3) << " % CI, MSER-5 truncation at " << fmt(vrun.result.steady_start_s, 3)
-     << " s) against the measured " << fmt(target, 4) << " kg/s: relative error " << fmt(100 * out.relative_error, 3) << " % ("
-     << (std::abs(out.relative_error) <= 0.02 ? "within" : "**outside**") << " the 2 % acceptance band). The reduced model predicted "
-     << fmt(camp.optimum.prediction.value, 5) << " kg/s. Run files and the VTK series: `verification/` (conveyor.pvd).\n\n";
+  if (verify_ev.run_length().active() && verification_revolutions + 1e-9 < verify_ev.run_length().steady_revolutions)
+    out.notes.push_back("the verification run has " + fmt(verification_revolutions, 3) + " steady revolutions after its truncation, fewer than the " +
+                        fmt(verify_ev.run_length().steady_revolutions, 3) + " asked for ([verification] steady_revolutions): the start took longer than " +
+                        fmt(verify_ev.run_length().warmup_revolutions, 3) + " revolutions");
+  md << "## 3. Verification: DEM at the optimum\n\n"
+     << (full_mode ? "The hopper-fed full conveyor" : "The periodic slice (a proxy of the hopper-fed conveyor, not the measured system)") << " `"
+     << verification_case_path.filename().string() << "`" << (vcase.conveyor.prefill_fill_level > 0 ? ", pre-filled," : "") << " at the calibrated point: "
+     << fmt(vcase.conveyor.duration_s, 4) << " s simulated, " << fmt(verification_revolutions, 3) << " revolutions of steady flow after the truncation at "
+     << fmt(vrun.result.steady_start_s, 3) << " s. Mass flow " << fmt(out.dem_kg_s, 5) << " ± " << fmt(out.ci95_kg_s, 3) << " kg/s (batch means of "
+     << vrun.result.mass_flow.estimate.batches << " batches, " << fmt(100 * vcase.conveyor.confidence, 3) << " % CI, "
+     << fmt(100 * out.ci95_kg_s / std::abs(out.dem_kg_s), 3) << " % of the flow) against the measured " << fmt(target, 4)
+     << " kg/s: relative error " << fmt(100 * out.relative_error, 3) << " % (" << (std::abs(out.relative_error) <= 0.02 ? "within" : "**outside**")
+     << " the 2 % acceptance band). The reduced model predicted " << fmt(camp.optimum.prediction.value, 5)
+     << " kg/s. Run files and the VTK series: `verification/` (conveyor.pvd).\n\n";
   if (options.vtk_every > 0) {
     try {
       io::RunSnapshotOptions sno;
@@ -849,44 +969,6 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
     md << "![Verification](verification.png)\n\n";
   }
 
-  // ---- (4) speed sweep: DEM and reduced side by side ----------------------------------------------------------
-  say("speed sweep: DEM at " + std::to_string(dem_speeds.size()) + " speeds, reduced model at " + std::to_string(options.reduced_sweep_rpm.size()));
-  std::vector<double> dem_flow(dem_speeds.size(), std::nan("")), dem_ci(dem_speeds.size(), std::nan(""));
-  {
-    RunnerOptions ro;
-    ro.cache_dir = options.out_dir / "cache";
-    ro.jobs = options.jobs;
-    ro.progress = [&](const std::string& s) { say(s); };
-    ro.progress_sink = options.progress_sink;
-    Runner runner(dem_ev, ro);
-    // The sweep point at the verification speed is the verification run itself (same case, parameters and speed):
-    // one DEM run fewer.
-    std::vector<EvaluationInput> ins;
-    std::vector<std::size_t> run_index;  // sweep point of each run
-    for (std::size_t i = 0; i < dem_speeds.size(); ++i) {
-      if (dem_speeds[i] == target_rpm && std::isfinite(out.dem_kg_s)) {
-        dem_flow[i] = out.dem_kg_s;
-        dem_ci[i] = out.ci95_kg_s;
-        continue;
-      }
-      EvaluationInput in = vin;
-      in.speed_rpm = dem_speeds[i];
-      in.seed = mix_seed(vin.seed + i + 1);
-      ins.push_back(in);
-      run_index.push_back(i);
-    }
-    const std::vector<RunRecord> recs = ins.empty() ? std::vector<RunRecord>{} : runner.run(ins, "speed sweep (DEM)");
-    for (std::size_t r = 0; r < recs.size(); ++r) {
-      const std::size_t i = run_index[r];
-      if (!recs[r].result.ok()) {
-        out.notes.push_back("DEM sweep point " + fmt(dem_speeds[i], 4) + " r/min failed: " + recs[r].result.reason);
-        continue;
-      }
-      dem_flow[i] = recs[r].result.mass_flow_kg_s;
-      const auto rj = Json::parse(recs[r].result.record_json);
-      dem_ci[i] = rj.at("columns").at("mass_flow_ci_kg_s").is_number() ? rj.at("columns").at("mass_flow_ci_kg_s").get<double>() : std::nan("");
-    }
-  }
   // the reduced model at the calibrated point (the campaign's own evaluator when it is the reduced one)
   std::unique_ptr<Evaluator> reduced_ev;
   if (card.backend == "reduced") {
@@ -909,19 +991,22 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   red_flow.reserve(red_speeds.size());
   for (double v : red_speeds) red_flow.push_back(reduced_at(v));
   {
-    io::CsvWriter w({"rpm", "dem_kg_s", "dem_ci95_kg_s", "reduced_kg_s", "reduced_error_percent"});
+    io::CsvWriter w({"rpm", "dem_kg_s", "dem_ci95_kg_s", "dem_steady_revolutions", "reduced_kg_s", "reduced_error_percent"});
     Json sj = Json::array();
-    md << "## 4. Speed sweep\n\n| speed (r/min) | DEM (kg/s) | DEM 95 % CI | reduced (kg/s) | reduced − DEM (%) |\n|---:|---:|---:|---:|---:|\n";
+    md << "## 4. Speed sweep\n\nDEM on `" << verification_case_path.filename().string() << "` at " << dem_speeds.size()
+       << " speeds (the one at " << fmt(target_rpm, 4) << " r/min is the verification run), the reduced model at every "
+       << "speed of the chart.\n\n| speed (r/min) | DEM (kg/s) | DEM 95 % CI | steady revolutions | reduced (kg/s) | reduced − DEM (%) |\n"
+       << "|---:|---:|---:|---:|---:|---:|\n";
     for (std::size_t i = 0; i < dem_speeds.size(); ++i) {
       const double r = reduced_at(dem_speeds[i]);
       const double e = 100 * (r - dem_flow[i]) / dem_flow[i];
-      w.row(std::vector<std::string>{io::format_double(dem_speeds[i]), std::isnan(dem_flow[i]) ? "" : io::format_double(dem_flow[i]),
-                                     std::isnan(dem_ci[i]) ? "" : io::format_double(dem_ci[i]), std::isnan(r) ? "" : io::format_double(r),
-                                     std::isnan(e) ? "" : io::format_double(e)});
+      const auto opt = [](double v) { return std::isnan(v) ? std::string() : io::format_double(v); };
+      w.row(std::vector<std::string>{io::format_double(dem_speeds[i]), opt(dem_flow[i]), opt(dem_ci[i]), opt(dem_revolutions[i]), opt(r), opt(e)});
       sj.push_back({{"rpm", dem_speeds[i]}, {"dem_kg_s", io::json_number(dem_flow[i])}, {"dem_ci95_kg_s", io::json_number(dem_ci[i])},
-                    {"reduced_kg_s", io::json_number(r)}});
+                    {"dem_steady_revolutions", io::json_number(dem_revolutions[i])}, {"reduced_kg_s", io::json_number(r)}});
       md << "| " << fmt(dem_speeds[i], 4) << " | " << (std::isnan(dem_flow[i]) ? "failed" : fmt(dem_flow[i], 5)) << " | "
-         << (std::isnan(dem_ci[i]) ? "" : "± " + fmt(dem_ci[i], 3)) << " | " << (std::isnan(r) ? "" : fmt(r, 5)) << " | "
+         << (std::isnan(dem_ci[i]) ? "" : "± " + fmt(dem_ci[i], 3)) << " | " << (std::isnan(dem_revolutions[i]) ? "" : fmt(dem_revolutions[i], 3)) << " | "
+         << (std::isnan(r) ? "" : fmt(r, 5)) << " | "
          << (std::isnan(e) ? "" : fmt(e, 3)) << " |\n";
       out.sweep_rpm.push_back(dem_speeds[i]);
       out.sweep_dem_kg_s.push_back(dem_flow[i]);
@@ -1006,8 +1091,8 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   summary["measured_kg_s"] = target;
   summary["measured_rpm"] = target_rpm;
   summary["backend"] = card.backend;
-  summary["campaign_card"] = card.source.string();
-  summary["dem_case"] = case_path.string();
+  summary["campaign_card"] = model_relative(card.source);
+  summary["dem_case"] = model_relative(case_path);
   summary["quick"] = options.quick;
   summary["bulk_density"] = {{"target_kg_m3", card.bulk_density_kg_m3}, {"particle_density_kg_m3", dens.particle_density_kg_m3},
                              {"standard_error_kg_m3", dens.standard_error_kg_m3}, {"simulated_kg_m3", dens.bulk_density_kg_m3},
@@ -1021,7 +1106,16 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
       {"pi_high", pi_has_width ? io::json_number(camp.optimum.prediction.pi_high) : io::Json(nullptr)}};
   summary["verification"] = {{"dem_kg_s", io::json_number(out.dem_kg_s)}, {"ci95_kg_s", io::json_number(out.ci95_kg_s)},
                              {"relative_error", io::json_number(out.relative_error)}, {"steady", steady},
-                             {"rpm", target_rpm}, {"dem_parameters", number_map(dem_point)}};
+                             {"rpm", target_rpm}, {"dem_parameters", number_map(dem_point)},
+                             {"mode", full_mode ? "full" : "periodic"}, {"case", model_relative(verification_case_path)},
+                             {"revolutions", io::json_number(verification_revolutions)},
+                             {"duration_s", io::json_number(vcase.conveyor.duration_s)},
+                             {"steady_start_s", io::json_number(vrun.result.steady_start_s)},
+                             {"batches", vrun.result.mass_flow.estimate.batches},
+                             {"ci95_relative", io::json_number(out.ci95_kg_s / std::abs(out.dem_kg_s))},
+                             {"within_2_percent", std::abs(out.relative_error) <= 0.02},
+                             // The campaign's surrogate is fitted on full-conveyor runs; no slice run enters the main job.
+                             {"slice_proxy", full_mode ? io::Json(nullptr) : io::Json("the verification ran on a periodic slice (a proxy)")}};
   summary["reference_study_findings"] = ref.findings.size();
   summary["notes"] = out.notes;
   summary["wall_s"] = out.wall_s;

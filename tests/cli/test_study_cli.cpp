@@ -63,6 +63,12 @@ TEST(StudyCli, QuickJobWritesTheSummaryTheIssueAsksFor) {
   EXPECT_GT(q, 0.0);
   EXPECT_NEAR(v.at("relative_error").get<double>(), (q - 0.805) / 0.805, 1e-12);
   EXPECT_GT(v.at("ci95_kg_s").get<double>(), 0.0);
+  // quick: the tiny periodic case verifies (a proxy, and the report says so); the default job verifies on the full
+  // conveyor (validation/campaign_mpi/study_default.cpp)
+  EXPECT_EQ(v.at("mode").get<std::string>(), "periodic");
+  EXPECT_EQ(v.at("case").get<std::string>(), "cases/tiny_periodic.toml");
+  EXPECT_GT(v.at("revolutions").get<double>(), 0.0);
+  EXPECT_TRUE(v.at("slice_proxy").is_string());
   ASSERT_EQ(j.at("sweep").size(), 2u);  // quick: DEM at 100 and 140 r/min
   for (const auto& p : j.at("sweep")) {
     EXPECT_TRUE(p.contains("rpm"));

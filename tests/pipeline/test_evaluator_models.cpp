@@ -113,6 +113,41 @@ TEST(DemEvaluator, MapsTheStudyFactorsOntoTheCaseAndScalesCohesion) {
   EXPECT_NE(ev.version(), bulk.version());  // the scaling rule enters the cache key
 }
 
+TEST(DemEvaluator, RunLengthInRevolutionsSetsDurationAndBatchesPerSpeed) {
+  const auto case_card = models / "cases" / "study_full.toml";
+  DemEvaluator ev(case_card, {});
+  EvaluationInput in;
+  in.seed = 1;
+  const std::string version_before = ev.version();
+  ev.set_run_length({2.0, 10.0});
+  EXPECT_NE(ev.version(), version_before);  // runs of another length are never taken from the cache
+  for (double rpm : {60.0, 100.0, 140.0}) {
+    in.speed_rpm = rpm;
+    const auto c = ev.case_for(in);
+    EXPECT_NEAR(c.conveyor.duration_s, 12.0 * 60.0 / rpm, 1e-12) << rpm;  // (2 + 10) revolutions of 60/n s
+    EXPECT_EQ(c.conveyor.batches, 10u) << rpm;                            // one batch per steady revolution
+  }
+  ev.set_run_length({1.5, 3.0});
+  in.speed_rpm = 80;
+  EXPECT_NEAR(ev.case_for(in).conveyor.duration_s, 4.5 * 0.75, 1e-12);
+  EXPECT_EQ(ev.case_for(in).conveyor.batches, 3u);
+  ev.set_run_length({});  // inactive: the card's own duration
+  EXPECT_EQ(ev.version(), version_before);
+  EXPECT_DOUBLE_EQ(ev.case_for(in).conveyor.duration_s, ev.base_case().conveyor.duration_s);
+  EXPECT_THROW(ev.set_run_length({-1.0, 3.0}), auger::InputError);
+  ev.set_run_length({1.0, 3.0});
+  in.speed_rpm = 0;
+  EXPECT_THROW(ev.case_for(in), auger::InputError);  // revolutions need a speed
+}
+
+TEST(CampaignCard, StudyCardVerifiesOnTheFullConveyorForTenRevolutions) {
+  const auto c = load_campaign_card(models / "campaigns" / "wheat_flour_study.toml");
+  EXPECT_EQ(c.verification_case.filename(), "study_full.toml");
+  EXPECT_GE(c.verification_run_length.steady_revolutions, 10.0);
+  EXPECT_TRUE(c.sweep_run_length.active());
+  EXPECT_GE(c.sweep_speeds_rpm.size(), 5u);
+}
+
 TEST(DemEvaluator, RefusesUnknownNamesAndMissingCases) {
   const auto case_card = models / "cases" / "tiny_periodic.toml";
   EXPECT_THROW(DemEvaluator(case_card, {"particle_shear_modulus_pa"}), auger::InputError);

@@ -1,7 +1,8 @@
-// Slow check (label slow): `auger study` with no arguments — the full default job on the study's DEM case. The
-// issue's figures: it finishes within 20 minutes on the 2-core machine and writes summary.json with the keys the
-// issue names. The 2 % agreement of the calibrated DEM with the measured 0.805 kg/s at 100 r/min is reported (as
-// a test property), not asserted: docs/campaigns.md says what it is and why.
+// Slow check (label slow): `auger study` with no arguments — the full default job. What the main job promises: it
+// finishes within 15 minutes on the 2-core machine, verifies on the hopper-fed full conveyor with at least 10
+// revolutions of steady flow, runs the DEM at 5 speeds, and writes summary.json with the keys docs/json-output.md
+// names. The 2 % agreement with the measured 0.805 kg/s at 100 r/min is reported (as a test property), not
+// asserted: docs/campaigns.md gives the figure of record and why.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -21,16 +22,20 @@ TEST(StudyDefault, FinishesWithinTwentyMinutesAndWritesTheSummary) {
   const std::string cmd = "cd " + d.parent_path().string() + " && " + std::string(AUGER_BINARY_DIR) + "/auger study --out " + d.string();
   ASSERT_EQ(std::system(cmd.c_str()), 0);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_LT(wall, 20 * 60.0);
+  EXPECT_LT(wall, 15 * 60.0);
   std::ifstream in(d / "summary.json");
   const auto j = nlohmann::json::parse(in);
   for (const char* k : {"measured_kg_s", "optimum", "verification", "sweep", "wall_s"}) EXPECT_TRUE(j.contains(k)) << k;
   EXPECT_DOUBLE_EQ(j["measured_kg_s"].get<double>(), 0.805);
   const auto& v = j["verification"];
-  for (const char* k : {"dem_kg_s", "ci95_kg_s", "relative_error"}) EXPECT_TRUE(v.contains(k)) << k;
+  for (const char* k : {"dem_kg_s", "ci95_kg_s", "relative_error", "mode", "revolutions", "case"}) EXPECT_TRUE(v.contains(k)) << k;
+  EXPECT_EQ(v["mode"].get<std::string>(), "full");
+  EXPECT_EQ(v["case"].get<std::string>(), "cases/study_full.toml");
+  EXPECT_GE(v["revolutions"].get<double>(), 10.0);
   ::testing::Test::RecordProperty("verification_dem_kg_s", std::to_string(v["dem_kg_s"].get<double>()));
   ::testing::Test::RecordProperty("verification_relative_error", std::to_string(v["relative_error"].get<double>()));
   ::testing::Test::RecordProperty("wall_s", std::to_string(wall));
-  EXPECT_GE(j["sweep"].size(), 3u);
+  ASSERT_GE(j["sweep"].size(), 5u);
+  for (const auto& p : j["sweep"]) EXPECT_TRUE(p["dem_kg_s"].is_number()) << p.dump();  // every DEM speed ran
   EXPECT_TRUE(fs::exists(d / "verification" / "conveyor.pvd"));
 }

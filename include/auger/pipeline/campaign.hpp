@@ -67,6 +67,8 @@ struct CampaignCard {
   std::string solution_rule = "nearest-centre";
   // verification, sweep
   int verification_replicates = 3;
+  std::filesystem::path verification_case;  ///< DEM case of the study's verification and sweep (empty: dem_case)
+  DemRunLength verification_run_length, sweep_run_length;  ///< in revolutions (inactive: the case's duration)
   std::vector<double> sweep_speeds_rpm{60, 80, 100, 120, 140};
   std::filesystem::path measured_sweep_csv;  ///< columns speed_rpm, mass_flow_kg_s (empty: none)
   // dem backend: the case card and the cohesion scaling rule; reduced backend: the model card

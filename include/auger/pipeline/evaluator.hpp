@@ -14,6 +14,16 @@
 
 namespace auger::pipeline {
 
+/// How long a DEM evaluation runs, in screw revolutions at the input's speed: run.duration_s =
+/// (warmup_revolutions + steady_revolutions) · 60 / rpm. Zero steady revolutions: the case card's run.duration_s.
+struct DemRunLength {
+  double warmup_revolutions = 0.0;  ///< allowance for the start (pre-fill settling), cut by the MSER truncation
+  double steady_revolutions = 0.0;  ///< revolutions wanted after the cut (the one-revolution batches)
+  bool active() const { return steady_revolutions > 0.0; }
+  double duration_s(double speed_rpm) const;
+};
+
+
 /// What one run is asked to compute. Every field enters the cache key (see runner.hpp).
 struct EvaluationInput {
   std::string case_id;                      ///< material / geometry / run mode, free-form (e.g. "wheat_flour|study_conveyor|periodic")

@@ -55,11 +55,18 @@ class DemEvaluator : public Evaluator {
     vtk_every_ = vtk_every;
   }
   void set_progress(std::function<void(const std::string&)> progress) { progress_ = std::move(progress); }
+  /// Run length in revolutions (part of version(): runs of another length are never reused from the cache).
+  void set_run_length(DemRunLength length);
+  const DemRunLength& run_length() const { return run_length_; }
+  /// OpenMP threads of each run (0: the default); the result does not depend on it, so it is not in version().
+  void set_threads(int threads) { threads_ = threads; }
 
  private:
   DemCase base_;
   CohesionScalingRule scaling_;
-  std::string version_;
+  DemRunLength run_length_;
+  int threads_ = 0;
+  std::string version_, base_version_;
   std::filesystem::path output_dir_;
   int vtk_every_ = 0;
   std::function<void(const std::string&)> progress_;
