@@ -44,7 +44,7 @@ const CommandRegistrar reg(10, [](CLI::App& app) {
   cmd->add_option("--dem-rpm", o->dem_rpm,
                   "DEM sweep speeds [r/min], a list or START:STOP:STEP as --rpm (default 60,100,140; quick 100,140)");
   cmd->add_option("--jobs", o->jobs, "design points evaluated at the same time")->check(CLI::Range(1, 1024))->capture_default_str();
-  cmd->add_option("--vtk-every", o->vtk_every, "VTK frame of the verification run every n-th output step (0: none)")
+  cmd->add_option("--vtk-every", o->vtk_every, "VTK frames of the verification run: 0 none; > 0 the last two revolutions at 12 frames per revolution (--quick: every n-th output step)")
       ->check(CLI::Range(0, 1000000))->capture_default_str();
   cmd->add_flag("--quick", o->quick, "tiny DEM test cases and two DEM sweep speeds (about a minute; not a calibration)");
   cmd->add_flag("--reanalysis-only", o->reanalysis_only, "only re-analyse the study's printed tables (seconds)");

@@ -591,6 +591,7 @@ DemRunOutcome run_dem_case(const DemCase& c, const DemRunOptions& options) {
     dem::ConveyorObserver obs;
     obs.on_output = [&](const dem::ConveyorFrame& f) {
       if (!files || options.vtk_every <= 0 || f.index % static_cast<std::size_t>(options.vtk_every) != 0) return;
+      if (f.time_s < options.vtk_start_s - 1e-12) return;
       char stem[32];  // numbered by output step, so a resumed run continues the series
       std::snprintf(stem, sizeof stem, "%05zu", f.index / static_cast<std::size_t>(options.vtk_every));
       ++frame_count;

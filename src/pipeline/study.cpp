@@ -758,7 +758,15 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
     for (auto& [n, v] : card.fixed)
       if (n == "particle_density_kg_m3") v = dens.particle_density_kg_m3, have = true;
     if (!have) card.fixed.emplace_back("particle_density_kg_m3", dens.particle_density_kg_m3);
-    evaluator = make_evaluator(card);
+    // the design points run on the system that is verified (the [verification] case), each as long as a sweep point
+    CampaignCard design_card = card;
+    design_card.dem_case = verification_case_path;
+    evaluator = make_evaluator(design_card);
+    if (auto* d = dynamic_cast<DemEvaluator*>(evaluator.get())) {
+      d->set_progress({});
+      if (!options.quick && options.dem_case.empty()) d->set_run_length(card.sweep_run_length);
+      d->set_threads(std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / std::max(1, options.jobs)));
+    }
   }
   say("campaign (" + card.backend + " backend): screening, steepest path, response surface, optimum");
   CampaignOptions co;
@@ -845,7 +853,14 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   const int workers = std::max(1, std::min(cores, static_cast<int>(tasks)));
   const int threads_per_run = std::max(1, cores / workers);
   sweep_ev.set_threads(threads_per_run);
-  const DemCase vcase = verify_ev.case_for(vin);
+  DemCase vcase = verify_ev.case_for(vin);
+  // The VTK series of the verification animates its last two revolutions: 12 frames per revolution (output every
+  // 1/12 revolution from then on; the output cadence changes no physics, only when frames and checks happen).
+  const double revolution_s = 60.0 / std::abs(target_rpm);
+  const bool dense_vtk = options.vtk_every > 0 && !options.quick && vcase.conveyor.duration_s > 2 * revolution_s;
+  if (dense_vtk)
+    vcase.conveyor.output_interval_s =
+        std::max(vcase.conveyor.sample_interval_s, std::min(vcase.conveyor.output_interval_s, revolution_s / 12.0));
   say("verification: DEM run at the optimum, " + fmt(target_rpm, 4) + " r/min (" + verification_case_path.filename().string() +
       (verify_ev.run_length().active() ? ", " + fmt(vcase.conveyor.duration_s, 4) + " s = " + fmt(verify_ev.run_length().warmup_revolutions, 3) +
                                              " + " + fmt(verify_ev.run_length().steady_revolutions, 3) + " revolutions"
@@ -854,7 +869,8 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
       std::to_string(threads_per_run) + " thread(s) each");
   DemRunOptions vro;
   vro.out_dir = options.out_dir / "verification";
-  vro.vtk_every = options.vtk_every;
+  vro.vtk_every = dense_vtk ? 1 : options.vtk_every;
+  vro.vtk_start_s = dense_vtk ? vcase.conveyor.duration_s - 2 * revolution_s : 0.0;
   vro.threads = threads_per_run;
   vro.progress = [&](const std::string& s) { say("verification: " + s); };
   PrefixedProgressSink verification_stages(options.progress_sink, "verification");

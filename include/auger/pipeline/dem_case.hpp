@@ -64,6 +64,7 @@ struct DemRunOptions {
   std::optional<double> rpm;            ///< overrides the card's speed
   std::filesystem::path out_dir;        ///< empty: no files
   int vtk_every = 0;                    ///< write VTK frames every n-th output step (0: none)
+  double vtk_start_s = 0.0;             ///< no VTK frame before this simulated time (a dense series of the last revolutions)
   /// Restart checkpoints every n-th output step into out_dir/checkpoint (0: none; needs out_dir).
   int checkpoint_every = 0;
   std::filesystem::path resume_dir;     ///< continue from the checkpoint in this directory (empty: fresh run)
