@@ -156,6 +156,12 @@ io::TableSpec build_spec() {
       .integer("power", 1, 1, 3, "1: affine term; 2: square term (curvature); 3: cube term (a closure that bends twice)")
       .string("contact2", std::string(), {}, "second [[contact]] of an interaction term coefficient u u2 (empty: none)");
   root.table(term);
+  io::TableSpec unc("uncertainty", "the fit's coefficient covariance and residual scatter (prediction intervals; written by auger reduced fit)");
+  unc.string("coefficients", std::string(), {}, "fitted coefficients, comma-separated, in the fit's order (e.g. volumetric_efficiency.base,volumetric_efficiency.speed)")
+      .reals("covariance", "", std::vector<double>{}, -kInf, kInf, "their covariance matrix, row by row")
+      .real("residual_sd_kg_s", "kg/s", 0.0, 0.0, kInf, "standard deviation of a DEM run's steady flow about the fitted model")
+      .integer("degrees_of_freedom", 0, 0, 1000000, "degrees of freedom of the fit");
+  root.table(unc);
   return root;
 }
 
@@ -289,6 +295,15 @@ std::string format_reduced_model_card(const ReducedModelCard& card_in) {
                                     {"power", static_cast<std::int64_t>(t.power)}});
     root.insert("contact_term", terms);
   }
+  if (!card.uncertainty.empty()) {
+    std::string names;
+    for (const auto& n : card.uncertainty.coefficients) names += (names.empty() ? "" : ",") + n;
+    toml::array cov;
+    for (double v : card.uncertainty.covariance) cov.push_back(v);
+    root.insert("uncertainty", toml::table{{"coefficients", names}, {"covariance", cov},
+                                           {"residual_sd_kg_s", card.uncertainty.residual_sd_kg_s},
+                                           {"degrees_of_freedom", static_cast<std::int64_t>(card.uncertainty.degrees_of_freedom)}});
+  }
   std::ostringstream out;
   out << "# Reduced screw-throughput model card (auger::reduced); SI units, see docs/reduced-model.md\n" << root << "\n";
   return out.str();
@@ -351,6 +366,27 @@ ReducedModelCard parse_reduced_model_card(std::string_view text, const std::stri
   } catch (const InputError& e) {
     throw InputError(source_name + ": " + e.where(), e.what_wrong(), e.fix());
   }
+  {
+    const io::CardTable& u = root.table("uncertainty");
+    std::stringstream names(u.string("coefficients"));
+    for (std::string n; std::getline(names, n, ',');)
+      if (!n.empty()) card.uncertainty.coefficients.push_back(n);
+    card.uncertainty.covariance = u.reals("covariance");
+    card.uncertainty.residual_sd_kg_s = u.real("residual_sd_kg_s");
+    card.uncertainty.degrees_of_freedom = static_cast<int>(u.integer("degrees_of_freedom"));
+    const std::size_t n = card.uncertainty.coefficients.size();
+    if (card.uncertainty.covariance.size() != n * n)
+      throw InputError(source_name + ": [uncertainty] covariance",
+                       std::to_string(card.uncertainty.covariance.size()) + " values for " + std::to_string(n) + " coefficients",
+                       "give " + std::to_string(n * n) + " values (the matrix row by row), or remove [uncertainty]");
+    if (n > 0) {
+      try {
+        uncertainty_coefficients(card);
+      } catch (const InputError& e) {
+        throw InputError(source_name + ": [uncertainty] coefficients", e.what_wrong(), e.fix());
+      }
+    }
+  }
   const auto& g = card.parameters.geometry;
   const double cells = g.screw_length_m / g.pitch_m * card.parameters.cells_per_pitch;
   if (!(cells <= kMaxModelCells))
@@ -359,6 +395,36 @@ ReducedModelCard parse_reduced_model_card(std::string_view text, const std::stri
                          format_value(kMaxModelCells),
                      "check the units of screw_length_m and pitch_m (metres) or lower cells_per_pitch");
   return card;
+}
+
+std::vector<double*> uncertainty_coefficients(ReducedModelCard& card) {
+  std::vector<double*> out;
+  std::size_t next_term = 0;
+  for (const std::string& name : card.uncertainty.coefficients) {
+    const auto dot = name.find('.');
+    if (dot == std::string::npos)
+      throw InputError("coefficient '" + name + "'", "has no parameter prefix", "name it PARAMETER.base, PARAMETER.speed or PARAMETER.TERM");
+    const std::string parameter = name.substr(0, dot), term = name.substr(dot + 1);
+    if (term == "base") {
+      out.push_back(&settable_parameter(card.parameters, parameter));
+    } else if (term == "speed") {
+      if (parameter != "volumetric_efficiency")
+        throw InputError("coefficient '" + name + "'", "is a speed term of " + parameter, "only the efficiency has a speed slope on a card");
+      out.push_back(&card.parameters.efficiency_speed_slope);
+    } else {
+      if (next_term >= card.contact_terms.size())
+        throw InputError("coefficient '" + name + "'", "has no [[contact_term]] left to match",
+                         "list the coefficients in the fit's order, one per [[contact_term]]");
+      ContactTerm& t = card.contact_terms[next_term++];
+      const bool speed_contact = term.rfind("speed*", 0) == 0;
+      const std::string expected = speed_contact ? "efficiency_speed_slope" : parameter;
+      if (t.parameter != expected)
+        throw InputError("coefficient '" + name + "'", "meets the [[contact_term]] of " + t.parameter + " on " + t.contact,
+                         "list the coefficients in the fit's order, one per [[contact_term]]");
+      out.push_back(&t.coefficient);
+    }
+  }
+  return out;
 }
 
 void write_reduced_model_card(const ReducedModelCard& card, const std::filesystem::path& path) {

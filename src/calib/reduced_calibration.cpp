@@ -268,6 +268,22 @@ ReducedModelCard card_from_calibration(const CalibrationResult& result, const st
   return card;
 }
 
+void attach_fit_uncertainty(ReducedModelCard& card, const CalibrationResult& result) {
+  CardUncertainty u;
+  const auto n = static_cast<Eigen::Index>(result.coefficients.size());
+  if (result.covariance.rows() != n || result.covariance.cols() != n || n == 0) return;
+  for (const FittedCoefficient& c : result.coefficients) u.coefficients.push_back(c.name);
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (Eigen::Index j = 0; j < n; ++j) u.covariance.push_back(result.covariance(i, j));
+  u.degrees_of_freedom = result.degrees_of_freedom;
+  const CalibrationSetup& s = result.setup;
+  const bool flow_only = s.use_mass_flow && !s.use_fill && !s.use_axial_velocity && !s.use_backflow;
+  if (flow_only && result.degrees_of_freedom > 0)
+    u.residual_sd_kg_s = s.uncertainty.mass_flow_kg_s * std::sqrt(result.rss / static_cast<double>(result.degrees_of_freedom));
+  card.uncertainty = u;
+  uncertainty_coefficients(card);  // the names match the card's closures (throws otherwise)
+}
+
 CalibrationResult calibrate_reduced_model(const DemTable& table, const CalibrationSetup& setup_in) {
   check_table(table, setup_in);
   CalibrationSetup setup = setup_in;

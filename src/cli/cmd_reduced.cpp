@@ -290,6 +290,7 @@ void run_fit(const ReducedCliOptions& o) {
   const auto result = calib::calibrate_reduced_model(dem, problem.setup);
   calib::ReducedModelCard card = calib::card_from_calibration(result, contact_names);
   card.name = o.out_card.empty() ? "fitted" : std::filesystem::path(o.out_card).stem().string();
+  calib::attach_fit_uncertainty(card, result);
 
   // Held-out prediction error (the 3 % check), with the card's own resolver (what users run).
   io::Json held = io::Json::array();

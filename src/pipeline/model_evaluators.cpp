@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "auger/core/error.hpp"
@@ -280,6 +281,37 @@ EvaluationResult ReducedEvaluator::evaluate(const EvaluationInput& input) {
   j["parameters"] = used;
   res.record_json = j.dump();
   return res;
+}
+
+std::optional<ReducedEvaluator::FlowUncertainty> ReducedEvaluator::flow_uncertainty(const EvaluationInput& input) const {
+  if (card_.uncertainty.empty()) return std::nullopt;
+  auto flow_of = [&](const calib::ReducedModelCard& card) {
+    ReducedEvaluator ev(*this);
+    ev.card_ = card;
+    return reduced::solve_steady_state(ev.parameters_for(input), input.speed_rpm).mass_flow_kg_s;
+  };
+  FlowUncertainty out;
+  out.flow_kg_s = flow_of(card_);
+  if (!std::isfinite(out.flow_kg_s)) return std::nullopt;
+  const auto& u = card_.uncertainty;
+  const std::size_t n = u.coefficients.size();
+  std::vector<double> gradient(n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) {
+    // central difference over ±0.1 standard error (the flow is smooth in each coefficient)
+    const double h = 0.1 * std::sqrt(std::max(u.covariance[i * n + i], 0.0));
+    if (!(h > 0)) continue;
+    calib::ReducedModelCard up = card_, down = card_;
+    *calib::uncertainty_coefficients(up)[i] += h;
+    *calib::uncertainty_coefficients(down)[i] -= h;
+    gradient[i] = (flow_of(up) - flow_of(down)) / (2 * h);
+  }
+  double variance = 0.0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) variance += gradient[i] * u.covariance[i * n + j] * gradient[j];
+  out.calibration_sd_kg_s = std::sqrt(std::max(variance, 0.0));
+  out.residual_sd_kg_s = u.residual_sd_kg_s;
+  out.degrees_of_freedom = u.degrees_of_freedom;
+  return out;
 }
 
 }  // namespace auger::pipeline

@@ -650,6 +650,15 @@ namespace auger::pipeline {
 
 namespace {
 
+/// The predicted flow at the optimum and its prediction interval (basis "surrogate", "response_surface", or ""
+/// for none).
+struct PredictionBand {
+  double value = 0, low = 0, high = 0;
+  double calibration_sd_kg_s = 0, residual_sd_kg_s = 0;
+  int degrees_of_freedom = 0;
+  std::string basis;
+};
+
 /// A models-directory path as "cases/x.toml" (no machine path in the report); other paths as given.
 std::string model_relative(const fs::path& p) {
   std::error_code ec;
@@ -784,19 +793,45 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   for (std::size_t i = 0; i < camp.selected.size(); ++i) md << (i ? ", " : "") << camp.selected[i];
   md << ". Optimum:";
   for (const auto& [k, v] : out.optimum) md << " " << k << " = " << fmt(v, 5) << ";";
-  // A deterministic surrogate that the response surface reproduces without residual has a zero-width interval:
-  // that is no prediction interval and is not printed as one.
-  const bool pi_has_width = camp.optimum.prediction.pi_high - camp.optimum.prediction.pi_low >
-                            1e-9 * std::max(1.0, std::abs(camp.optimum.prediction.value));
-  md << " predicted " << fmt(camp.optimum.prediction.value, 5) << " kg/s";
-  if (pi_has_width) {
-    md << ", " << fmt(100 * card.confidence, 3) << " % PI [" << fmt(camp.optimum.prediction.pi_low, 5) << ", "
-       << fmt(camp.optimum.prediction.pi_high, 5) << "] kg/s.\n\n";
+  // The prediction interval at the optimum. A deterministic surrogate that the response surface reproduces without
+  // residual gives the surface a zero-width interval: that is no prediction interval. The honest one comes from the
+  // surrogate itself: its closures' fitted covariance (delta method) and the scatter of a DEM run about it (the fit's
+  // residual sd), from the card's [uncertainty]: PI = ŷ ± t(dof) √(sd_cal² + sd_res²).
+  PredictionBand band;
+  band.value = camp.optimum.prediction.value;
+  if (const auto* red = dynamic_cast<const ReducedEvaluator*>(evaluator.get())) {
+    EvaluationInput in;
+    in.case_id = card.case_id();
+    in.parameters = camp.calibrated;
+    in.speed_rpm = target_rpm;
+    if (const auto u = red->flow_uncertainty(in); u && u->degrees_of_freedom > 0) {
+      const double t = stats::t_quantile(0.5 * (1.0 + card.confidence), u->degrees_of_freedom);
+      const double half = t * std::hypot(u->calibration_sd_kg_s, u->residual_sd_kg_s);
+      band = {u->flow_kg_s, u->flow_kg_s - half, u->flow_kg_s + half, u->calibration_sd_kg_s, u->residual_sd_kg_s,
+              u->degrees_of_freedom, "surrogate"};
+    }
+  }
+  if (band.basis.empty() && camp.optimum.prediction.pi_high - camp.optimum.prediction.pi_low >
+                                1e-9 * std::max(1.0, std::abs(camp.optimum.prediction.value))) {
+    band.low = camp.optimum.prediction.pi_low;
+    band.high = camp.optimum.prediction.pi_high;
+    band.basis = "response_surface";
+  }
+  const bool pi_has_width = !band.basis.empty();
+  md << " predicted " << fmt(band.value, 5) << " kg/s";
+  if (band.basis == "surrogate") {
+    md << ", " << fmt(100 * card.confidence, 3) << " % PI [" << fmt(band.low, 5) << ", " << fmt(band.high, 5)
+       << "] kg/s for a DEM run there: the surrogate's calibration uncertainty (sd " << fmt(band.calibration_sd_kg_s, 3)
+       << " kg/s, its closures' covariance) and the scatter of a DEM run about it (sd " << fmt(band.residual_sd_kg_s, 3)
+       << " kg/s, the fit's residual), t with " << band.degrees_of_freedom << " degrees of freedom.\n\n";
+  } else if (pi_has_width) {
+    md << ", " << fmt(100 * card.confidence, 3) << " % PI [" << fmt(band.low, 5) << ", " << fmt(band.high, 5)
+       << "] kg/s (the response surface's).\n\n";
   } else {
-    md << "; no prediction interval: the response surface reproduces the deterministic surrogate without residual "
-          "(zero width), so it carries neither the surrogate's calibration uncertainty nor the DEM's scatter.\n\n";
-    out.notes.push_back("the response surface at the optimum has no residual error (deterministic surrogate): no "
-                        "prediction interval is reported");
+    md << "; no prediction interval: the surrogate card carries no fit uncertainty and the response surface reproduces "
+          "it without residual (zero width).\n\n";
+    out.notes.push_back("no prediction interval at the optimum: the surrogate card has no [uncertainty] and the "
+                        "response surface has no residual error");
   }
   if (charts)
     md << "![Pareto chart of effects](campaign/screening_pareto.png)\n\n![Steepest path](campaign/steepest_path.png)\n\n"
@@ -955,8 +990,11 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
      << vrun.result.mass_flow.estimate.batches << " batches, " << fmt(100 * vcase.conveyor.confidence, 3) << " % CI, "
      << fmt(100 * out.ci95_kg_s / std::abs(out.dem_kg_s), 3) << " % of the flow) against the measured " << fmt(target, 4)
      << " kg/s: relative error " << fmt(100 * out.relative_error, 3) << " % (" << (std::abs(out.relative_error) <= 0.02 ? "within" : "**outside**")
-     << " the 2 % acceptance band). The reduced model predicted " << fmt(camp.optimum.prediction.value, 5)
-     << " kg/s. Run files and the VTK series: `verification/` (conveyor.pvd).\n\n";
+     << " the 2 % acceptance band). The reduced model predicted " << fmt(band.value, 5) << " kg/s"
+     << (pi_has_width ? std::string(out.dem_kg_s >= band.low && out.dem_kg_s <= band.high ? " (the DEM run lies inside its PI)"
+                                                                                            : " (the DEM run lies **outside** its PI)")
+                      : std::string())
+     << ". Run files and the VTK series: `verification/` (conveyor.pvd).\n\n";
   if (options.vtk_every > 0) {
     try {
       io::RunSnapshotOptions sno;
@@ -974,10 +1012,9 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
     io::XYChart vc{"Verification at the optimum (" + fmt(target_rpm, 4) + " r/min)", "", "mass flow (kg/s)", {}, {}, false};
     vc.series.push_back({"DEM at the optimum (95 % CI)", {1.0}, {out.dem_kg_s}, {out.ci95_kg_s}, io::SeriesStyle::ErrorBars});
     if (pi_has_width) {
-      const double pi_half = 0.5 * (camp.optimum.prediction.pi_high - camp.optimum.prediction.pi_low);
-      vc.series.push_back({"reduced-model prediction (PI)", {2.0}, {camp.optimum.prediction.value}, {pi_half}, io::SeriesStyle::ErrorBars});
+      vc.series.push_back({"reduced-model prediction (95 % PI)", {2.0}, {band.value}, {0.5 * (band.high - band.low)}, io::SeriesStyle::ErrorBars});
     } else {
-      vc.series.push_back({"reduced-model prediction (no PI)", {2.0}, {camp.optimum.prediction.value}, {}, io::SeriesStyle::Points});
+      vc.series.push_back({"reduced-model prediction (no PI)", {2.0}, {band.value}, {}, io::SeriesStyle::Points});
     }
     vc.lines.push_back({target, "measured " + fmt(target, 4) + " kg/s", true});
     io::render_png(vc, options.out_dir / "verification.png", 700, 500);
@@ -1117,9 +1154,13 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   summary["optimum"] = number_map(out.optimum);
   summary["calibrated"] = number_map(camp.calibrated);
   summary["predicted_kg_s"] = {
-      {"value", io::json_number(camp.optimum.prediction.value)},
-      {"pi_low", pi_has_width ? io::json_number(camp.optimum.prediction.pi_low) : io::Json(nullptr)},
-      {"pi_high", pi_has_width ? io::json_number(camp.optimum.prediction.pi_high) : io::Json(nullptr)}};
+      {"value", io::json_number(band.value)},
+      {"pi_low", pi_has_width ? io::json_number(band.low) : io::Json(nullptr)},
+      {"pi_high", pi_has_width ? io::json_number(band.high) : io::Json(nullptr)},
+      {"pi_basis", pi_has_width ? io::Json(band.basis) : io::Json(nullptr)},
+      {"calibration_sd_kg_s", band.basis == "surrogate" ? io::json_number(band.calibration_sd_kg_s) : io::Json(nullptr)},
+      {"residual_sd_kg_s", band.basis == "surrogate" ? io::json_number(band.residual_sd_kg_s) : io::Json(nullptr)},
+      {"verification_inside_pi", pi_has_width ? io::Json(out.dem_kg_s >= band.low && out.dem_kg_s <= band.high) : io::Json(nullptr)}};
   summary["verification"] = {{"dem_kg_s", io::json_number(out.dem_kg_s)}, {"ci95_kg_s", io::json_number(out.ci95_kg_s)},
                              {"relative_error", io::json_number(out.relative_error)}, {"steady", steady},
                              {"rpm", target_rpm}, {"dem_parameters", number_map(dem_point)},

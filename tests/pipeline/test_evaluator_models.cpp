@@ -8,6 +8,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "auger/calib/model_card.hpp"
 #include "auger/core/error.hpp"
 #include "auger/io/json.hpp"
 #include "auger/pipeline/campaign.hpp"
@@ -50,6 +51,46 @@ TEST(ReducedEvaluator, SteadyFlowIsEfficiencyTimesFillTimesCapacity) {
   // proportional to speed
   in.speed_rpm = 60;
   EXPECT_NEAR(ev.evaluate(in).mass_flow_kg_s / (0.8 * 0.9 * capacity_kg_s(60)), 1.0, 1e-4);
+}
+
+// The delta method against its closed form. With a fast intake and no back-flow the steady flow is
+// Q = (eta0 + s (n / n_ref - 1)) phi_max C(n), C the full-fill capacity, so dQ/deta0 = phi_max C and
+// dQ/ds = phi_max C (n / n_ref - 1): var Q = (phi_max C)^2 (S00 + 2 g S01 + g^2 S11), g = n / n_ref - 1. The
+// tolerance 1e-3 covers the intake deficit (~1e-6) and the central difference's truncation (the flow is linear in
+// both coefficients up to that deficit).
+TEST(ReducedEvaluator, FlowUncertaintyIsTheDeltaMethodThroughTheCardsCovariance) {
+  const auto d = scratch("uncertainty");
+  auto card = auger::calib::read_reduced_model_card(models / "reduced" / "wheat_flour_default.toml");
+  card.uncertainty.coefficients = {"volumetric_efficiency.base", "volumetric_efficiency.speed"};
+  const double s00 = 4e-4, s01 = -1e-4, s11 = 9e-4;
+  card.uncertainty.covariance = {s00, s01, s01, s11};
+  card.uncertainty.residual_sd_kg_s = 0.012;
+  card.uncertainty.degrees_of_freedom = 7;
+  auger::calib::write_reduced_model_card(card, d / "c.toml");
+  const auto back = auger::calib::read_reduced_model_card(d / "c.toml");  // the table reads back
+  ASSERT_EQ(back.uncertainty.covariance.size(), 4u);
+  EXPECT_DOUBLE_EQ(back.uncertainty.covariance[1], s01);
+  auto ev = ReducedEvaluator::from_card_file(d / "c.toml", {});
+  EvaluationInput in;
+  in.speed_rpm = 140;
+  const auto u = ev.flow_uncertainty(in);
+  ASSERT_TRUE(u.has_value());
+  const double phi = back.parameters.max_fill, g = 140.0 / back.parameters.reference_speed_rpm - 1.0;
+  const double expected = phi * capacity_kg_s(140) * std::sqrt(s00 + 2 * g * s01 + g * g * s11);
+  EXPECT_NEAR(u->calibration_sd_kg_s / expected, 1.0, 1e-3);
+  EXPECT_DOUBLE_EQ(u->residual_sd_kg_s, 0.012);
+  EXPECT_EQ(u->degrees_of_freedom, 7);
+  // a hand-set card has no uncertainty
+  EXPECT_FALSE(ReducedEvaluator::from_card_file(models / "reduced" / "wheat_flour_default.toml", {}).flow_uncertainty(in));
+  // a covariance of the wrong size, or names that do not match the card's closures, are refused naming the table
+  std::string text = auger::calib::format_reduced_model_card(card);
+  auto bad = text;
+  bad.replace(bad.find("-0.0001"), 7, "");
+  std::ofstream(d / "bad.toml") << bad;
+  EXPECT_THROW(auger::calib::read_reduced_model_card(d / "bad.toml"), auger::InputError);
+  card.uncertainty.coefficients = {"volumetric_efficiency.base", "volumetric_efficiency.friction_pw"};  // no contact term
+  auger::calib::write_reduced_model_card(card, d / "bad2.toml");
+  EXPECT_THROW(auger::calib::read_reduced_model_card(d / "bad2.toml"), auger::InputError);
 }
 
 TEST(ReducedEvaluator, UnknownParameterIsRefusedWhenMade) {

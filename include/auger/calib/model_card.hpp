@@ -48,13 +48,30 @@ struct ContactTerm {
   std::string contact2{};  ///< non-empty: an interaction term coefficient * u * u2 of two contacts (power 1)
 };
 
+/// The fit's uncertainty, for prediction intervals: the covariance of the fitted closure coefficients (in the fit's
+/// order: per closure its base value, its speed slope when it has one, then its terms in [[contact_term]] order) and
+/// the residual standard deviation of a DEM run about the fitted model. Empty for hand-set cards.
+struct CardUncertainty {
+  std::vector<std::string> coefficients;  ///< e.g. "volumetric_efficiency.base", ".speed", ".friction_pw^2"
+  std::vector<double> covariance;         ///< row-major, coefficients.size()^2, in the coefficients' units
+  double residual_sd_kg_s = 0.0;          ///< sd of a DEM run's steady flow about the model (fit residual)
+  int degrees_of_freedom = 0;             ///< of the fit
+  bool empty() const { return coefficients.empty(); }
+};
+
 struct ReducedModelCard {
   std::string name;
   reduced::ReducedModelParameters parameters;  ///< at the contact reference point
   ModelCardProvenance provenance;
   std::vector<ContactInput> contacts;
   std::vector<ContactTerm> contact_terms;
+  CardUncertainty uncertainty;
 };
+
+/// The card's values of its uncertainty's coefficients, in that order: the base value of each closure's parameter,
+/// the efficiency's speed slope, the [[contact_term]] coefficients. Throws InputError when the names do not match
+/// the card's closures.
+std::vector<double*> uncertainty_coefficients(ReducedModelCard& card);
 
 /// The card schema ([card], [provenance], [geometry], [parameters], [options.*], [[contact]], [[contact_term]]).
 const io::TableSpec& reduced_model_card_spec();

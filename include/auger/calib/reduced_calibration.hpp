@@ -116,6 +116,9 @@ struct CalibrationResult {
 /// that resolve_card_parameters(card, {{name, value}, ...}) == parameters_at(speed, contacts) at every speed.
 /// `contact_names` are the DemTable's. Provenance is left for the caller.
 ReducedModelCard card_from_calibration(const CalibrationResult& result, const std::vector<std::string>& contact_names);
+/// Writes the fit's coefficient covariance and, when the fit observed the mass flow alone, its residual standard
+/// deviation in kg/s (sd · √(RSS/dof)) into the card's [uncertainty] (prediction intervals).
+void attach_fit_uncertainty(ReducedModelCard& card, const CalibrationResult& result);
 
 /// Fits the closures. Throws InputError on an unusable table/setup, NumericalError when the fit fails.
 CalibrationResult calibrate_reduced_model(const DemTable& table, const CalibrationSetup& setup);

@@ -90,6 +90,18 @@ class ReducedEvaluator : public Evaluator {
   /// The model parameters used for an input.
   reduced::ReducedModelParameters parameters_for(const EvaluationInput& input) const;
 
+  /// The steady flow's uncertainty at an input from the card's [uncertainty] (delta method: the gradient of the
+  /// steady flow in the fitted coefficients, by central differences, through their covariance).
+  struct FlowUncertainty {
+    double flow_kg_s = 0.0;
+    double calibration_sd_kg_s = 0.0;  ///< √(gᵀ Σ g): the closures' fitted uncertainty
+    double residual_sd_kg_s = 0.0;     ///< a DEM run's scatter about the model (the fit's residual sd)
+    int degrees_of_freedom = 0;        ///< of the fit
+  };
+  /// Empty when the card has no [uncertainty] (a hand-set card) or the flow is not finite.
+  std::optional<FlowUncertainty> flow_uncertainty(const EvaluationInput& input) const;
+  const calib::ReducedModelCard& card() const { return card_; }
+
  private:
   calib::ReducedModelCard card_;
   Closure closure_;
