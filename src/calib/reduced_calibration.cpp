@@ -126,8 +126,9 @@ void check_table(const DemTable& table, const CalibrationSetup& setup) {
 }
 
 // The coefficient table of a finished least-squares fit, shared by the steady and the start-up calibration:
-// estimates, standard errors, t-intervals at `confidence_level`, and "identified" = finite standard error at most
-// half of `base_of[i]` (the coefficient's closure base value) and no correlation above 0.98 with another coefficient.
+// estimates, standard errors, t-intervals at `confidence_level`, and "identified" = the interval excludes zero, the
+// standard error is at most half of `base_of[i]` (the coefficient's closure base value) and no correlation above 0.98
+// with another coefficient.
 CalibrationResult result_from_fit(const stats::NonlinearLeastSquaresResult& fit, const CalibrationSetup& setup,
                                   const std::vector<std::string>& names, const std::vector<double>& base_of,
                                   int degrees_of_freedom, double confidence_level) {
@@ -148,7 +149,10 @@ CalibrationResult result_from_fit(const stats::NonlinearLeastSquaresResult& fit,
     c.std_error = fit.std_error[i];
     c.ci_low = c.estimate - t * c.std_error;
     c.ci_high = c.estimate + t * c.std_error;
-    c.identified = std::isfinite(c.std_error) && c.std_error <= 0.5 * base_of[static_cast<std::size_t>(i)];
+    // identified: the interval excludes zero (a coefficient the data cannot tell from zero is not identified,
+    // whatever its size against the closure's base value), and the standard error is at most half the base value
+    c.identified = std::isfinite(c.std_error) && (c.ci_low > 0 || c.ci_high < 0) &&
+                   c.std_error <= 0.5 * base_of[static_cast<std::size_t>(i)];
     for (Eigen::Index j = 0; j < p_count; ++j) {
       if (j != i && std::abs(fit.correlation(i, j)) > 0.98) c.identified = false;
     }

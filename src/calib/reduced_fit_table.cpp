@@ -125,6 +125,7 @@ ReducedFitProblem make_reduced_fit_problem(const TruthTableColumns& table, const
   } else {
     for (const auto& c : spec.closures) out.setup.closures.push_back(parse_closure(c, spec.base, contacts));
   }
+  for (const auto& c : spec.inputs) contacts.index(c);  // inputs without a term
   out.setup.use_mass_flow = observes(spec, "flow");
   out.setup.use_fill = observes(spec, "fill");
   out.setup.use_axial_velocity = observes(spec, "velocity");

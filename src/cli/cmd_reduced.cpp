@@ -44,7 +44,7 @@ std::vector<std::pair<std::string, double>> parse_settings(const std::vector<std
 }
 
 struct ReducedCliOptions {
-  std::string card, rpm = "60:140:20", chart, parity_chart, truth, contacts, out_card, out_dir;
+  std::string card, rpm = "60:140:20", chart, parity_chart, truth, contacts, inputs, out_card, out_dir;
   std::vector<std::string> sets, steps, closures, provenance;
   std::string observe = "flow,fill,velocity,backflow", hold_out;
   double flow_sd_kg_s = 0.005, fill_sd = 0.01;
@@ -258,6 +258,7 @@ void run_fit(const ReducedCliOptions& o) {
   if (!o.card.empty()) spec.base = calib::read_reduced_model_card(o.card).parameters;
   spec.closures = o.closures;
   spec.contacts = split_list(o.contacts);
+  spec.inputs = split_list(o.inputs);
   spec.speed_term = o.speed_term;
   spec.observe = split_list(o.observe);
   spec.flow_sd_kg_s = o.flow_sd_kg_s;
@@ -472,6 +473,9 @@ const CommandRegistrar reg(40, [](CLI::App& app) {
     cmd->add_option("--out", o->out_card, "model card to write")->required();
     cmd->add_option("--base", o->card, "card with the fixed parameters (geometry, density, options); default: built-in defaults");
     cmd->add_option("--contacts", o->contacts, "contact-parameter columns the efficiency depends on, comma-separated");
+    cmd->add_option("--inputs", o->inputs,
+                    "contact-parameter columns that become card inputs without a term (the card is flat in them), "
+                    "comma-separated; e.g. the terms a fit did not identify, so a campaign can still vary them");
     cmd->add_flag("--speed-term", o->speed_term, "let the efficiency depend linearly on speed");
     cmd->add_option("--closure", o->closures,
                     "PARAM[:speed][:CONTACT,...]: fit PARAM as base + speed term + contact terms (repeat; replaces "

@@ -28,6 +28,9 @@ struct ReducedFitSpec {
   /// and `speed_term`, plus a constant back-flow coefficient when the table has backflow_kg_s and it is observed.
   std::vector<std::string> closures;
   std::vector<std::string> contacts;
+  /// Contact columns that become card inputs without a term (the surrogate is flat in them: e.g. terms the data
+  /// did not identify and that were dropped), so that a campaign may still pass them; after the closures' own.
+  std::vector<std::string> inputs;
   bool speed_term = false;
   std::vector<std::string> observe{"flow", "fill", "velocity", "backflow"};  ///< fitted observables
   double flow_sd_kg_s = 0.005;             ///< weight of the mass flow (standard deviation of a run's mean)
