@@ -976,8 +976,16 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
     dem_ci[verification_sweep_index] = out.ci95_kg_s;
     dem_revolutions[verification_sweep_index] = verification_revolutions;
   }
-  const bool steady = vrun.result.mass_flow.enough_data && 2 * vrun.result.mass_flow.warmup_samples <= vrun.result.samples.size();
-  if (!steady) out.notes.push_back("the verification run reached no clear steady state (MSER-5 truncation past half the run); its mean is reported as is");
+  const bool past_half = 2 * vrun.result.mass_flow.warmup_samples > vrun.result.samples.size();
+  const bool steady = vrun.result.mass_flow.enough_data && !past_half;
+  if (past_half)
+    out.notes.push_back(
+        "the verification run reached no clear steady state (the MSER truncation is past half the run); its mean is "
+        "reported as is");
+  else if (!vrun.result.mass_flow.enough_data)
+    out.notes.push_back("the verification run has fewer steady batches after its truncation (" +
+                        std::to_string(vrun.result.mass_flow.estimate.batches) + ") than it asked for (" +
+                        std::to_string(vcase.conveyor.batches) + "): its interval rests on fewer revolutions");
   if (verify_ev.run_length().active() && verification_revolutions + 1e-9 < verify_ev.run_length().steady_revolutions)
     out.notes.push_back("the verification run has " + fmt(verification_revolutions, 3) + " steady revolutions after its truncation, fewer than the " +
                         fmt(verify_ev.run_length().steady_revolutions, 3) + " asked for ([verification] steady_revolutions): the start took longer than " +
