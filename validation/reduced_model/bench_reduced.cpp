@@ -65,6 +65,35 @@ void BM_StartUpTransient(benchmark::State& state) {
 }
 BENCHMARK(BM_StartUpTransient)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
+// The main job's card against the one it replaced, side by side (the reduced-model issue's budgets: <= 1 ms per
+// steady prediction, <= 10 ms for a 30 s transient from empty): arg 0 wheat_flour_dem.toml (the slice's card: one
+// cell per pitch, 0.5 m), arg 1 wheat_flour_full.toml (the full conveyor's: 4 cells per pitch, 0.3 m), each with
+// its own cells and at its contact reference point.
+ReducedModelParameters main_job_card(int which) {
+  const char* name = which == 0 ? "models/reduced/wheat_flour_dem.toml" : "models/reduced/wheat_flour_full.toml";
+  return auger::calib::read_reduced_model_card(std::filesystem::path(AUGER_SOURCE_DIR) / name).parameters;
+}
+
+void BM_MainJobCardSteady(benchmark::State& state) {
+  const ReducedModelParameters p = main_job_card(static_cast<int>(state.range(0)));
+  for (auto _ : state) benchmark::DoNotOptimize(auger::reduced::predict_steady_mass_flow(p, 100.0));
+  state.counters["cells"] = p.geometry.screw_length_m / p.geometry.pitch_m * p.cells_per_pitch;
+}
+BENCHMARK(BM_MainJobCardSteady)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+
+void BM_MainJobCardTransient30s(benchmark::State& state) {
+  const ReducedModelParameters p = main_job_card(static_cast<int>(state.range(0)));
+  auger::reduced::SimulationOptions options;
+  options.end_time_s = 30.0;
+  options.output_interval_s = 0.1;
+  for (auto _ : state) {
+    const auto trajectory = auger::reduced::simulate(p, auger::reduced::SpeedSchedule::constant(100.0), options);
+    benchmark::DoNotOptimize(trajectory.outflow_kg_s.back());
+  }
+  state.counters["cells"] = p.geometry.screw_length_m / p.geometry.pitch_m * p.cells_per_pitch;
+}
+BENCHMARK(BM_MainJobCardTransient30s)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();
