@@ -497,6 +497,11 @@ void apply_overrides(DemCase& c, const CardOverrides& overrides) {
   c = load_dem_case(c.source, all);
 }
 
+double steady_revolutions(const dem::ConveyorResult& r) {
+  if (r.mass_flow.period_s > 0.0) return static_cast<double>(r.mass_flow.cycles - r.mass_flow.warmup_cycles);
+  return r.revolution_period_s > 0.0 ? (r.simulated_time_s - r.steady_start_s) / std::abs(r.revolution_period_s) : 0.0;
+}
+
 io::Json run_record_json(const dem::RunRecord& record, const dem::ConveyorResult& r) {
   io::Json j;
   for (const auto& [k, v] : record.labels) j[k] = v;
@@ -522,6 +527,7 @@ io::Json run_record_json(const dem::RunRecord& record, const dem::ConveyorResult
       {"revolution_period_s", io::json_number(r.revolution_period_s)},
       {"revolutions", r.mass_flow.cycles},
       {"warmup_revolutions", r.mass_flow.warmup_cycles},
+      {"steady_revolutions", io::json_number(steady_revolutions(r))},
       {"enough_data", r.mass_flow.enough_data},
       {"lag1_batch_correlation", io::json_number(r.mass_flow.estimate.lag1_batch_correlation)}};
   j["prefill"] = {{"fill_ratio", io::json_number(r.prefill_fill_ratio)},

@@ -952,14 +952,8 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
     dem_flow[i] = sweep_records[r].result.mass_flow_kg_s;
     const auto rj = Json::parse(sweep_records[r].result.record_json);
     dem_ci[i] = rj.at("columns").at("mass_flow_ci_kg_s").is_number() ? rj.at("columns").at("mass_flow_ci_kg_s").get<double>() : std::nan("");
-    // steady revolutions after the truncation, as for the verification run: whole cycles (full conveyor) or the
-    // steady span (periodic slice)
-    const auto& ss = rj.at("steady_state");
-    const auto& cols = rj.at("columns");
-    if (ss.value("batch_unit", "") == "revolutions")
-      dem_revolutions[i] = ss.at("revolutions").get<double>() - ss.at("warmup_revolutions").get<double>();
-    else if (cols.at("duration_s").is_number() && cols.at("steady_start_s").is_number())
-      dem_revolutions[i] = (cols.at("duration_s").get<double>() - cols.at("steady_start_s").get<double>()) * std::abs(dem_speeds[i]) / 60.0;
+    if (const auto& ss = rj.at("steady_state"); ss.contains("steady_revolutions") && ss.at("steady_revolutions").is_number())
+      dem_revolutions[i] = ss.at("steady_revolutions").get<double>();  // a record of an older cache entry has none
   }
   for (const auto& f : vrun.files) out.files.push_back(fs::relative(f, options.out_dir).string());
   out.dem_kg_s = vrun.result.mass_flow_kg_s;
@@ -967,10 +961,7 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   out.relative_error = (out.dem_kg_s - target) / target;
   const bool full_mode = vcase.conveyor.mode == dem::ConveyorMode::full;
   // steady revolutions after the truncation: whole cycles (full conveyor) or the steady span in revolutions (slice)
-  const double verification_revolutions =
-      vrun.result.mass_flow.period_s > 0
-          ? static_cast<double>(vrun.result.mass_flow.cycles - vrun.result.mass_flow.warmup_cycles)
-          : (vrun.result.simulated_time_s - vrun.result.steady_start_s) * std::abs(target_rpm) / 60.0;
+  const double verification_revolutions = steady_revolutions(vrun.result);
   if (verification_sweep_index < dem_speeds.size()) {
     dem_flow[verification_sweep_index] = out.dem_kg_s;
     dem_ci[verification_sweep_index] = out.ci95_kg_s;

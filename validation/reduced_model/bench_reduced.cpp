@@ -52,17 +52,19 @@ void BM_SweepAndBoxBehnken(benchmark::State& state) {
 }
 BENCHMARK(BM_SweepAndBoxBehnken)->Arg(1)->Arg(4)->Unit(benchmark::kMicrosecond);
 
-// Start-up of the empty screw at 100 r/min to 20 s with 0.1 s output (what `auger reduced transient` runs).
-void BM_StartUpTransient(benchmark::State& state) {
-  const ReducedModelParameters p = card_parameters(static_cast<int>(state.range(0)));
+// Start-up of the empty screw at 100 r/min to end_time_s with 0.1 s output (what `auger reduced transient` runs),
+// once per benchmark iteration.
+void time_start_up(benchmark::State& state, const ReducedModelParameters& p, double end_time_s) {
   auger::reduced::SimulationOptions options;
-  options.end_time_s = 20.0;
+  options.end_time_s = end_time_s;
   options.output_interval_s = 0.1;
   for (auto _ : state) {
     const auto trajectory = auger::reduced::simulate(p, auger::reduced::SpeedSchedule::constant(100.0), options);
     benchmark::DoNotOptimize(trajectory.outflow_kg_s.back());
   }
 }
+
+void BM_StartUpTransient(benchmark::State& state) { time_start_up(state, card_parameters(static_cast<int>(state.range(0))), 20.0); }
 BENCHMARK(BM_StartUpTransient)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
 // The main job's card against the one it replaced, side by side (the reduced-model issue's budgets: <= 1 ms per
@@ -83,13 +85,7 @@ BENCHMARK(BM_MainJobCardSteady)->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
 
 void BM_MainJobCardTransient30s(benchmark::State& state) {
   const ReducedModelParameters p = main_job_card(static_cast<int>(state.range(0)));
-  auger::reduced::SimulationOptions options;
-  options.end_time_s = 30.0;
-  options.output_interval_s = 0.1;
-  for (auto _ : state) {
-    const auto trajectory = auger::reduced::simulate(p, auger::reduced::SpeedSchedule::constant(100.0), options);
-    benchmark::DoNotOptimize(trajectory.outflow_kg_s.back());
-  }
+  time_start_up(state, p, 30.0);
   state.counters["cells"] = p.geometry.screw_length_m / p.geometry.pitch_m * p.cells_per_pitch;
 }
 BENCHMARK(BM_MainJobCardTransient30s)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);

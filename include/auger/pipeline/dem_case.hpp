@@ -127,6 +127,9 @@ DemSweepResult run_dem_sweep(const DemCase& c, const std::vector<double>& rpms, 
 io::Json sweep_json(const DemCase& c, const DemSweepResult& sweep);
 
 /// The record as JSON: {"case": ..., "columns": {name: value...}, "holdup_per_pitch_kg": [...], ...}.
+/// Screw revolutions of steady flow after the truncation: the whole revolutions kept (full conveyor, cycle mode) or
+/// the steady span in revolutions (periodic slice). The run record's steady_state.steady_revolutions.
+double steady_revolutions(const dem::ConveyorResult& result);
 io::Json run_record_json(const dem::RunRecord& record, const dem::ConveyorResult& result);
 /// One-row CSV text (header + row) of the record; NaN cells are empty.
 std::string run_record_csv(const dem::RunRecord& record);
