@@ -952,7 +952,8 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
     dem_flow[i] = sweep_records[r].result.mass_flow_kg_s;
     const auto rj = Json::parse(sweep_records[r].result.record_json);
     dem_ci[i] = rj.at("columns").at("mass_flow_ci_kg_s").is_number() ? rj.at("columns").at("mass_flow_ci_kg_s").get<double>() : std::nan("");
-    if (const auto& ss = rj.at("steady_state"); ss.contains("steady_revolutions") && ss.at("steady_revolutions").is_number())
+    if (const auto& ss = rj.at("steady_state");
+        ss.contains("steady_revolutions") && ss.at("steady_revolutions").is_number())
       dem_revolutions[i] = ss.at("steady_revolutions").get<double>();  // a record of an older cache entry has none
   }
   for (const auto& f : vrun.files) out.files.push_back(fs::relative(f, options.out_dir).string());

@@ -64,7 +64,9 @@ void time_start_up(benchmark::State& state, const ReducedModelParameters& p, dou
   }
 }
 
-void BM_StartUpTransient(benchmark::State& state) { time_start_up(state, card_parameters(static_cast<int>(state.range(0))), 20.0); }
+void BM_StartUpTransient(benchmark::State& state) {
+  time_start_up(state, card_parameters(static_cast<int>(state.range(0))), 20.0);
+}
 BENCHMARK(BM_StartUpTransient)->Arg(1)->Arg(4)->Unit(benchmark::kMillisecond);
 
 // The main job's card against the one it replaced, side by side (the reduced-model issue's budgets: <= 1 ms per
