@@ -78,7 +78,18 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
     else offsets[axis] = {-1, 0, 1};
   }
   // Pair search: per-thread buffers over contiguous blocks of particles (static schedule), concatenated in
-  // thread order, so the list is identical to the serial one.
+  // thread order, so the list is identical to the serial one. The cells hold their particles in ascending index
+  // order, so the partners j > i of a cell are a suffix of its range, found by binary search (no j <= i test per
+  // candidate); the candidates are read from cell-ordered copies of the positions and radii (contiguous), and each
+  // is appended without a branch (written, then kept or overwritten). Same pairs in the same order as a scan of
+  // every candidate: the list does not depend on how it is searched.
+  cell_position_.resize(n);
+  cell_radius_.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    cell_position_[k] = positions[cell_particles_[k]];
+    cell_radius_[k] = radii[cell_particles_[k]];
+  }
+  const bool any_periodic = box.periodic[0] || box.periodic[1] || box.periodic[2];
 #ifdef _OPENMP
   const int threads = n >= parallel_threshold ? omp_get_max_threads() : 1;
 #else
@@ -92,6 +103,10 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
     thread_first[t].clear();  // capacity kept from the last build (also for a thread the runtime does not start)
     thread_second[t].clear();
   }
+  const std::uint32_t* cell_particles = cell_particles_.data();
+  const std::uint32_t* cell_start = cell_start_.data();
+  const Vec3* cell_position = cell_position_.data();
+  const double* cell_radius = cell_radius_.data();
 #pragma omp parallel num_threads(threads) if (threads > 1)
   {
 #ifdef _OPENMP
@@ -99,15 +114,20 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
 #else
     const std::size_t thread = 0;
 #endif
-    // The thread fills vectors of its own (moved in and out), so that the vector headers it updates on every
-    // push_back are not in a cache line shared with the other threads' headers (false sharing).
+    // The thread fills vectors of its own (moved in and out), so that the vector headers it updates are not in a
+    // cache line shared with the other threads' headers (false sharing). `second` is used as a buffer whose size
+    // only grows; `count` is its filled length.
     std::vector<std::uint32_t> local_first = std::move(thread_first[thread]);
-    std::vector<std::uint32_t> local_second = std::move(thread_second[thread]);
+    std::vector<std::uint32_t> second = std::move(thread_second[thread]);
+    second.resize(std::max<std::size_t>(second.capacity(), 256));
+    std::size_t count = 0;
 #pragma omp for schedule(static)
     for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
       const std::size_t i = static_cast<std::size_t>(ii);
-      const Vec3& p = positions[i];
+      const Vec3 p = positions[i];
+      const double radius_i = radii[i];
       const int c0[3] = {cell_coordinate(p, 0), cell_coordinate(p, 1), cell_coordinate(p, 2)};
+      const std::size_t count_before = count;
       for (int dz : offsets[2]) {
         int cz = c0[2] + dz;
         if (cz < 0 || cz >= cells[2]) {
@@ -127,22 +147,28 @@ void NeighborList::build(const std::vector<Vec3>& positions, const std::vector<d
               cx = (cx + cells[0]) % cells[0];
             }
             const std::size_t c = (static_cast<std::size_t>(cz) * cells[1] + cy) * cells[0] + cx;
-            for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
-              const std::uint32_t j = cell_particles_[k];
-              if (j <= i) continue;
-              const Vec3 d = box.minimum_image(positions[i] - positions[j]);
-              const double reach = radii[i] + radii[j] + extra_range_m + skin_m;
-              if (norm2(d) < reach * reach) {
-                local_first.push_back(static_cast<std::uint32_t>(i));
-                local_second.push_back(j);
-              }
+            const std::uint32_t* begin = cell_particles + cell_start[c];
+            const std::uint32_t* end = cell_particles + cell_start[c + 1];
+            const std::uint32_t* it = std::upper_bound(begin, end, static_cast<std::uint32_t>(i));
+            const auto candidates = static_cast<std::size_t>(end - it);
+            if (candidates == 0) continue;
+            if (count + candidates > second.size()) second.resize(std::max(2 * second.size(), count + candidates));
+            std::uint32_t* out = second.data();
+            for (auto k = static_cast<std::size_t>(it - cell_particles), k_end = k + candidates; k < k_end; ++k) {
+              Vec3 d = p - cell_position[k];
+              if (any_periodic) d = box.minimum_image(d);
+              const double reach = radius_i + cell_radius[k] + extra_range_m + skin_m;  // as ordered in the brute force
+              out[count] = cell_particles[k];
+              count += norm2(d) < reach * reach ? 1 : 0;
             }
           }
         }
       }
+      local_first.insert(local_first.end(), count - count_before, static_cast<std::uint32_t>(i));
     }
+    second.resize(count);
     thread_first[thread] = std::move(local_first);
-    thread_second[thread] = std::move(local_second);
+    thread_second[thread] = std::move(second);
   }
   std::size_t total = 0;
   for (std::size_t t = 0; t < static_cast<std::size_t>(threads); ++t) total += thread_first[t].size();

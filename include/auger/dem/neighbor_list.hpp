@@ -72,6 +72,8 @@ class NeighborList {
   // Scratch of build(), kept so that their memory is reused from build to build (no allocation, no page faults
   // on a list of the same size): cell of each particle, fill pointers, the pairs found by each thread.
   std::vector<std::uint32_t> cell_of_, cell_fill_;
+  std::vector<Vec3> cell_position_;  // positions and radii in cell order (cell_particles_), for the pair search
+  std::vector<double> cell_radius_;
   std::vector<std::vector<std::uint32_t>> thread_first_, thread_second_;
   double skin_ = 0.0;
 };
