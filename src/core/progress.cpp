@@ -40,6 +40,8 @@ void ProgressStage::skip(double units, const std::string& detail) {
   send(detail, false);
 }
 
+void ProgressStage::extend_total(double total) { report_.total = std::max(report_.total, total); }
+
 void ProgressStage::finish(const std::string& detail) { finish_at(report_.total, detail); }
 
 void ProgressStage::finish_at(double done, const std::string& detail) {

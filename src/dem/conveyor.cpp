@@ -87,7 +87,8 @@ Box simulation_box(const ConveyorCase& c) {
 constexpr const char* state_magic = "auger-conveyor-state";
 // Version 2: discharged spheres are deleted (version 1 parked them on a lattice: its park slots cannot be resumed).
 // Version 3: each sample carries the hopper level.
-constexpr int state_version = 3;
+// Version 4: the run's end time and its extensions (run.min_steady_revolutions); version 3 is read as unextended.
+constexpr int state_version = 4;
 
 class StateWriter {
  public:
@@ -189,6 +190,14 @@ void validate_conveyor_case(const ConveyorCase& c) {
           "give the bulk density (> 0, below the particle density " + format_value(c.particles.material.density_kg_m3) +
               " kg/m^3)");
   require(c.duration_s > 0.0, "run.duration_s", c.duration_s, "give a positive duration");
+  require(std::isfinite(c.min_steady_revolutions) && c.min_steady_revolutions >= 0.0, "run.min_steady_revolutions",
+          c.min_steady_revolutions, "give a number of revolutions >= 0 (0: no extension)");
+  require(c.min_steady_revolutions == 0.0 || c.mode == ConveyorMode::full, "run.min_steady_revolutions",
+          c.min_steady_revolutions,
+          "the extension counts whole screw revolutions of the full conveyor's outlet: use 0 for the periodic slice "
+          "(its length is run.duration_s)");
+  require(std::isfinite(c.max_duration_s) && (c.max_duration_s == 0.0 || c.max_duration_s >= c.duration_s),
+          "run.max_duration_s", c.max_duration_s, "give 0 (twice run.duration_s) or at least run.duration_s");
   require(c.sample_interval_s > 0.0 && c.sample_interval_s <= c.duration_s, "run.sample_interval_s",
           c.sample_interval_s, "give 0 < sample interval <= duration");
   require(c.output_interval_s >= c.sample_interval_s, "run.output_interval_s", c.output_interval_s,
@@ -805,6 +814,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   }
   if (!resuming) sim.initialize();
   double t0 = sim.time_s();
+  double t_end = t0 + c.duration_s;  // moves on when the run is extended (run.min_steady_revolutions)
 
   // Window accumulators.
   double window_start = t0, window_flow = 0.0, window_torque = 0.0, window_time = 0.0;
@@ -837,6 +847,8 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
       w.field("steps", static_cast<std::uint64_t>(result.steps));
       w.field("t0", t0);
       w.field("time_step", result.time_step_s);
+      w.field("t_end", t_end);
+      w.field("extensions", static_cast<std::uint64_t>(result.extensions));
       w.field("achieved_fill_level", result.achieved_fill_level);
       w.field("window_start", window_start);
       w.field("window_flow", window_flow);
@@ -914,7 +926,7 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
                     "reads version " + std::to_string(state_version) +
                     " only: rerun the case from the start (without --resume)");
     }
-    if (version != std::to_string(state_version)) r.fail("unknown version '" + version + "'");
+    if (version != std::to_string(state_version) && version != "3") r.fail("unknown version '" + version + "'");
     r.expect("case");
     const std::string state_case = r.rest_of_line();
     if (state_case != (c.name.empty() ? std::string("-") : c.name)) {
@@ -928,6 +940,12 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     result.steps = r.count(std::numeric_limits<std::size_t>::max() / 2);
     t0 = r.real("t0");
     result.time_step_s = r.real("time_step");
+    t_end = t0 + c.duration_s;
+    if (version != "3") {
+      t_end = std::max(t_end, r.real("t_end"));  // a longer run.duration_s lengthens a resumed run
+      r.expect("extensions");
+      result.extensions = r.count(big);
+    }
     result.achieved_fill_level = r.real("achieved_fill_level");
     window_start = r.real("window_start");
     window_flow = r.real("window_flow");
@@ -1016,7 +1034,18 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     result.resumed_at_s = sim.time_s();
   }
   result.time_step_s = sim.time_step_s();
-  const double t_end = t0 + c.duration_s;
+  if (!resuming) t_end = t0 + c.duration_s;
+  // The extension (run.min_steady_revolutions): its cap, and the steady revolutions the analysis leaves so far.
+  const double t_cap = t0 + (c.max_duration_s > 0.0 ? c.max_duration_s : 2.0 * c.duration_s);
+  auto steady_revolutions_so_far = [&]() {
+    std::vector<double> flow, times;
+    for (const auto& s : result.samples) {
+      flow.push_back(s.mass_flow_kg_s);
+      times.push_back(s.time_s);
+    }
+    const auto e = cycle_steady_state_mean(flow, times, t0, 60.0 / c.speed_rpm, c.batches, c.confidence);
+    return static_cast<double>(e.cycles - e.warmup_cycles);
+  };
   std::size_t checkpoints_written = 0;
   auto in_system = [&](std::int64_t& count, double& mass) {
     count = 0;
@@ -1053,100 +1082,111 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   }
 
   const double exit_x = removal_x(c), exit_z = removal_z(c);
-  ProgressStage run_progress(control.progress, "run", "s", c.duration_s, sim.time_s() - t0);
+  ProgressStage run_progress(control.progress, "run", "s", t_end - t0, sim.time_s() - t0);
   std::string run_detail;                          // the last window's figures
   constexpr std::size_t kProgressEverySteps = 32;  // the renderers throttle by wall time; this bounds the calls
-  while (sim.time_s() < t_end - 1e-12) {
-    sim.step();
-    ++result.steps;
-    if (run_progress.active() && result.steps % kProgressEverySteps == 0) {
-      run_progress.update(sim.time_s() - t0, run_detail);
-    }
-    const double dt = sim.time_step_s();
-    const auto& p = sim.particles();
-    if (!periodic) {
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        if (!active[p.id[i]]) continue;  // discharged, waiting for the flush
-        const Vec3& x = p.position_m[i];
-        if (x.x > exit_x || x.z < exit_z) discharge(i);
+  for (;;) {
+    while (sim.time_s() < t_end - 1e-12) {
+      sim.step();
+      ++result.steps;
+      if (run_progress.active() && result.steps % kProgressEverySteps == 0) {
+        run_progress.update(sim.time_s() - t0, run_detail);
       }
-    }
-    discharge_sensor.update(p, &active);
-    backflow_sensor.update(p, &active);
-    if (periodic) window_flow += direction * periodic_mass_flow_rate(p, axis, periodic_length(c)) * dt;
-    window_torque += axial_torque_nm(sim.wall_loads()[screw_index], origin, axis) * dt;
-    window_time += dt;
+      const double dt = sim.time_step_s();
+      const auto& p = sim.particles();
+      if (!periodic) {
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          if (!active[p.id[i]]) continue;  // discharged, waiting for the flush
+          const Vec3& x = p.position_m[i];
+          if (x.x > exit_x || x.z < exit_z) discharge(i);
+        }
+      }
+      discharge_sensor.update(p, &active);
+      backflow_sensor.update(p, &active);
+      if (periodic) window_flow += direction * periodic_mass_flow_rate(p, axis, periodic_length(c)) * dt;
+      window_torque += axial_torque_nm(sim.wall_loads()[screw_index], origin, axis) * dt;
+      window_time += dt;
 
-    if (sim.time_s() >= next_window - 1e-12) {
-      FlowSample s;
-      s.time_s = sim.time_s();
-      const double span = sim.time_s() - window_start;
-      const auto crossings = discharge_sensor.take_window();
-      const auto back = backflow_sensor.take_window();
-      const double fwd = direction > 0 ? crossings.forward_kg : crossings.backward_kg;
-      const double bwd = direction > 0 ? crossings.backward_kg : crossings.forward_kg;
-      s.forward_kg_s = fwd / span;
-      s.backward_kg_s = bwd / span;
-      s.mass_flow_kg_s = periodic ? window_flow / window_time : (fwd - bwd) / span;
-      const double back_against = direction > 0 ? back.backward_kg - back.forward_kg : back.forward_kg - back.backward_kg;
-      s.backflow_kg_s = back_against / span;
-      s.axial_velocity_m_s = direction * mass_weighted_axial_velocity(p, origin, axis, section_lo, section_hi, &active);
-      const auto holdup = axial_holdup_kg(p, origin, axis, section_lo, section_hi - section_lo, 1, &active);
-      s.holdup_kg = holdup[0];
-      s.fill_ratio = s.holdup_kg / (c.bulk_density_kg_m3 * free_volume_per_pitch * section_pitches);
-      s.load_torque_nm = window_torque / window_time;
-      s.drive_power_w = -s.load_torque_nm * omega;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        if (!active[p.id[i]]) continue;
-        ++s.particle_count;
-        s.kinetic_energy_j += 0.5 * p.mass_kg[i] * norm2(p.velocity_m_s[i]) +
-                              0.5 * p.inertia_kg_m2[i] * norm2(p.angular_velocity_rad_s[i]);
+      if (sim.time_s() >= next_window - 1e-12) {
+        FlowSample s;
+        s.time_s = sim.time_s();
+        const double span = sim.time_s() - window_start;
+        const auto crossings = discharge_sensor.take_window();
+        const auto back = backflow_sensor.take_window();
+        const double fwd = direction > 0 ? crossings.forward_kg : crossings.backward_kg;
+        const double bwd = direction > 0 ? crossings.backward_kg : crossings.forward_kg;
+        s.forward_kg_s = fwd / span;
+        s.backward_kg_s = bwd / span;
+        s.mass_flow_kg_s = periodic ? window_flow / window_time : (fwd - bwd) / span;
+        const double back_against =
+            direction > 0 ? back.backward_kg - back.forward_kg : back.forward_kg - back.backward_kg;
+        s.backflow_kg_s = back_against / span;
+        s.axial_velocity_m_s =
+            direction * mass_weighted_axial_velocity(p, origin, axis, section_lo, section_hi, &active);
+        const auto holdup = axial_holdup_kg(p, origin, axis, section_lo, section_hi - section_lo, 1, &active);
+        s.holdup_kg = holdup[0];
+        s.fill_ratio = s.holdup_kg / (c.bulk_density_kg_m3 * free_volume_per_pitch * section_pitches);
+        s.load_torque_nm = window_torque / window_time;
+        s.drive_power_w = -s.load_torque_nm * omega;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          if (!active[p.id[i]]) continue;
+          ++s.particle_count;
+          s.kinetic_energy_j += 0.5 * p.mass_kg[i] * norm2(p.velocity_m_s[i]) +
+                                0.5 * p.inertia_kg_m2[i] * norm2(p.angular_velocity_rad_s[i]);
+        }
+        s.contact_count = static_cast<std::int64_t>(sim.active_contacts());
+        if (!periodic) s.hopper_level = hopper_level();
+        const OverlapStatistics overlaps =
+            conveyor_overlaps(p, active, *screw, r_tube, periodic ? -inf_length : c.tube_start_m,
+                              periodic ? inf_length : c.tube_end_m, periodic ? periodic_length(c) : 0.0, tube_shell);
+        s.mean_overlap_ratio = overlaps.mean_ratio;
+        s.max_overlap_ratio = overlaps.max_ratio;
+        result.samples.push_back(s);
+        if (run_progress.active()) {
+          char detail[128];
+          std::snprintf(detail, sizeof detail, "mass flow %.4g kg/s, fill ratio %.3g, %lld spheres", s.mass_flow_kg_s,
+                        s.fill_ratio, static_cast<long long>(s.particle_count));
+          run_detail = detail;
+        }
+        window_start = sim.time_s();
+        window_flow = window_torque = window_time = 0.0;
+        next_window += sample_interval;
+        flush_removals();
       }
-      s.contact_count = static_cast<std::int64_t>(sim.active_contacts());
-      if (!periodic) s.hopper_level = hopper_level();
-      const OverlapStatistics overlaps =
-          conveyor_overlaps(p, active, *screw, r_tube, periodic ? -inf_length : c.tube_start_m,
-                            periodic ? inf_length : c.tube_end_m, periodic ? periodic_length(c) : 0.0, tube_shell);
-      s.mean_overlap_ratio = overlaps.mean_ratio;
-      s.max_overlap_ratio = overlaps.max_ratio;
-      result.samples.push_back(s);
-      if (run_progress.active()) {
-        char detail[128];
-        std::snprintf(detail, sizeof detail, "mass flow %.4g kg/s, fill ratio %.3g, %lld spheres", s.mass_flow_kg_s,
-                      s.fill_ratio, static_cast<long long>(s.particle_count));
-        run_detail = detail;
+      bool output_now = false;
+      if (sim.time_s() >= next_output - 1e-12) {
+        output();
+        next_output += c.output_interval_s;
+        output_now = true;
       }
-      window_start = sim.time_s();
-      window_flow = window_torque = window_time = 0.0;
-      next_window += sample_interval;
-      flush_removals();
-    }
-    bool output_now = false;
-    if (sim.time_s() >= next_output - 1e-12) {
-      output();
-      next_output += c.output_interval_s;
-      output_now = true;
-    }
-    if (!periodic && sim.time_s() >= next_feed - 1e-12) {
-      flush_removals();  // the feed's new spheres make the engine rebuild its list anyway
-      feed();
-      next_feed += c.hopper.feed_interval_s;
-    }
-    if (output_now && control.checkpoint_every > 0 && (output_index - 1) % control.checkpoint_every == 0 &&
-        sim.time_s() < t_end - 1e-12) {
-      flush_removals();  // the state file keeps no list of spheres waiting for deletion
-      save_state(control.checkpoint_dir);
-      // Continue from the checkpoint just written, exactly as a resumed run does (the engine rebuilds its
-      // neighbour list on reading), so that an interrupted and resumed run repeats this one bit for bit.
-      sim.read_checkpoint((std::filesystem::path(control.checkpoint_dir) / engine_file).string());
-      ++checkpoints_written;
-      if (control.stop_after_checkpoints > 0 && checkpoints_written >= control.stop_after_checkpoints) {
-        result.interrupted = true;
-        result.simulated_time_s = sim.time_s() - t0;
-        result.particles_total = sim.particles().size();
-        return result;
+      if (!periodic && sim.time_s() >= next_feed - 1e-12) {
+        flush_removals();  // the feed's new spheres make the engine rebuild its list anyway
+        feed();
+        next_feed += c.hopper.feed_interval_s;
+      }
+      if (output_now && control.checkpoint_every > 0 && (output_index - 1) % control.checkpoint_every == 0 &&
+          sim.time_s() < t_end - 1e-12) {
+        flush_removals();  // the state file keeps no list of spheres waiting for deletion
+        save_state(control.checkpoint_dir);
+        // Continue from the checkpoint just written, exactly as a resumed run does (the engine rebuilds its
+        // neighbour list on reading), so that an interrupted and resumed run repeats this one bit for bit.
+        sim.read_checkpoint((std::filesystem::path(control.checkpoint_dir) / engine_file).string());
+        ++checkpoints_written;
+        if (control.stop_after_checkpoints > 0 && checkpoints_written >= control.stop_after_checkpoints) {
+          result.interrupted = true;
+          result.simulated_time_s = sim.time_s() - t0;
+          result.particles_total = sim.particles().size();
+          return result;
+        }
       }
     }
+    // Extension: too few steady revolutions after the cut at t_end: go on by the missing ones (whole revolutions).
+    if (periodic || c.min_steady_revolutions <= 0.0 || t_end >= t_cap - 1e-12) break;
+    const double missing = c.min_steady_revolutions - steady_revolutions_so_far();
+    if (missing <= 0.0) break;
+    t_end = std::min(t_cap, t_end + std::ceil(missing - 1e-9) * 60.0 / c.speed_rpm);
+    ++result.extensions;
+    run_progress.extend_total(t_end - t0);
   }
   if (sim.time_s() > last_output_time) output();
   run_progress.finish(run_detail);

@@ -80,13 +80,17 @@ io::TableSpec make_spec() {
 
   io::TableSpec v("verification", "Stage 5: runs at the optimum");
   v.integer("replicates", 3, 1, 100, "verification runs (different seeds); their mean is compared with the target")
-      .string("case", std::string{}, {},
-              "DEM case of the verification and of the DEM sweep points (auger study), relative to this card's directory, "
-              "e.g. \"../cases/study_full.toml\" (\"\" = the [dem] case)")
+      .string(
+          "case", std::string{}, {},
+          "DEM case of the verification and of the DEM sweep points (auger study), relative to this card's directory, "
+          "e.g. \"../cases/study_full.toml\" (\"\" = the [dem] case)")
       .real("steady_revolutions", "", 0.0, 0.0, 1000.0,
             "screw revolutions of steady flow wanted after the warm-up; run.duration_s = (warmup + steady) · 60 / rpm "
             "(0 = the case's run.duration_s)")
-      .real("warmup_revolutions", "", 2.0, 0.0, 1000.0, "revolutions allowed for the start, before the steady ones");
+      .real("warmup_revolutions", "", 2.0, 0.0, 1000.0, "revolutions allowed for the start, before the steady ones")
+      .real("max_revolutions", "", 0.0, 0.0, 1000.0,
+            "full conveyor: when the MSER cut leaves fewer than steady_revolutions, the run goes on by the missing "
+            "revolutions, at most to this many in all (0 = no extension; the case's run.min_steady_revolutions)");
   root.table(v);
 
   io::TableSpec w("speed_sweep", "Stage 6: the calibrated parameters at several speeds");
@@ -219,7 +223,19 @@ CampaignCard parse_campaign_card(const std::string& text, const std::string& sou
   const auto& v = root.table("verification");
   c.verification_replicates = static_cast<int>(v.integer("replicates"));
   if (!v.string("case").empty()) c.verification_case = model_file(source, v.string("case"));
-  c.verification_run_length = {v.real("warmup_revolutions"), v.real("steady_revolutions")};
+  c.verification_run_length = {v.real("warmup_revolutions"), v.real("steady_revolutions"), v.real("max_revolutions")};
+  if (c.verification_run_length.max_revolutions > 0.0 &&
+      c.verification_run_length.max_revolutions <
+          c.verification_run_length.warmup_revolutions + c.verification_run_length.steady_revolutions) {
+    throw InputError(
+        source + ": [verification] max_revolutions",
+        format_value(c.verification_run_length.max_revolutions) +
+            " is fewer than warmup_revolutions + "
+            "steady_revolutions (" +
+            format_value(c.verification_run_length.warmup_revolutions + c.verification_run_length.steady_revolutions) +
+            ")",
+        "give 0 (no extension) or at least warmup_revolutions + steady_revolutions");
+  }
   const auto& w = root.table("speed_sweep");
   c.sweep_run_length = {w.real("warmup_revolutions"), w.real("steady_revolutions")};
   c.sweep_speeds_rpm = w.reals("speeds_rpm");

@@ -159,6 +159,11 @@ io::TableSpec make_case_spec() {
   root.table(pf);
   io::TableSpec r("run", "duration, sampling and numerics");
   r.real("duration_s", "s", 2.0, 1e-6, 1e5, "simulated time")
+      .real("min_steady_revolutions", "", 0.0, 0.0, 1e4,
+            "full conveyor: when the steady-state analysis at duration_s leaves fewer steady revolutions after its "
+            "MSER cut, the run goes on by the missing revolutions, again until it has them or reaches "
+            "max_duration_s (0: stop at duration_s)")
+      .real("max_duration_s", "s", 0.0, 0.0, 1e5, "cap of that extension (0: twice duration_s)")
       .real("sample_interval_s", "s", 0.01, 1e-6, 1e3, "time window of the flow samples")
       .real("output_interval_s", "s", 0.05, 1e-6, 1e3, "mass-balance check, progress line, VTK frame")
       .real("rayleigh_fraction", "", 0.2, 1e-3, 0.5, "time step as a fraction of the Rayleigh time")
@@ -431,6 +436,8 @@ DemCase load_dem_case(const std::filesystem::path& case_card, const CardOverride
   c.prefill_fill_level = k.table("prefill").real("fill_level");
   const auto& r = k.table("run");
   c.duration_s = r.real("duration_s");
+  c.min_steady_revolutions = r.real("min_steady_revolutions");
+  c.max_duration_s = r.real("max_duration_s");
   c.sample_interval_s = r.real("sample_interval_s");
   c.output_interval_s = r.real("output_interval_s");
   c.rayleigh_fraction = r.real("rayleigh_fraction");
@@ -529,6 +536,8 @@ io::Json run_record_json(const dem::RunRecord& record, const dem::ConveyorResult
       {"warmup_revolutions", r.mass_flow.warmup_cycles},
       {"steady_revolutions", io::json_number(steady_revolutions(r))},
       {"enough_data", r.mass_flow.enough_data},
+      {"simulated_time_s", io::json_number(r.simulated_time_s)},
+      {"extensions", r.extensions},
       {"lag1_batch_correlation", io::json_number(r.mass_flow.estimate.lag1_batch_correlation)}};
   j["prefill"] = {{"fill_ratio", io::json_number(r.prefill_fill_ratio)},
                   {"spheres", r.prefill_count},

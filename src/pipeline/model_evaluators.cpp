@@ -118,6 +118,7 @@ void DemEvaluator::set_run_length(DemRunLength length) {
   run_length_ = length;
   version_ = base_version_;
   if (run_length_.active()) version_ += ";revolutions=" + hex(run_length_.warmup_revolutions) + "+" + hex(run_length_.steady_revolutions);
+  if (run_length_.active() && run_length_.max_revolutions > 0.0) version_ += ";max=" + hex(run_length_.max_revolutions);
 }
 
 DemCase DemEvaluator::case_for(const EvaluationInput& input) const {
@@ -129,6 +130,10 @@ DemCase DemEvaluator::case_for(const EvaluationInput& input) const {
     cc.duration_s = run_length_.duration_s(input.speed_rpm);
     // one-revolution batches: as many as the steady revolutions wanted (at least 2, at most the card's)
     cc.batches = std::clamp<std::size_t>(static_cast<std::size_t>(run_length_.steady_revolutions), 2, std::max<std::size_t>(2, cc.batches));
+    if (run_length_.max_revolutions > 0.0 && cc.mode == dem::ConveyorMode::full) {
+      cc.min_steady_revolutions = run_length_.steady_revolutions;
+      cc.max_duration_s = std::max(cc.duration_s, run_length_.max_revolutions * 60.0 / std::abs(input.speed_rpm));
+    }
   }
   for (const auto& [name, value] : input.parameters) {
     if (name == "jkr_surface_energy") {

@@ -896,12 +896,18 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
   if (dense_vtk)
     vcase.conveyor.output_interval_s =
         std::max(vcase.conveyor.sample_interval_s, std::min(vcase.conveyor.output_interval_s, revolution_s / 12.0));
-  say("verification: DEM run at the optimum, " + fmt(target_rpm, 4) + " r/min (" + verification_case_path.filename().string() +
-      (verify_ev.run_length().active() ? ", " + fmt(vcase.conveyor.duration_s, 4) + " s = " + fmt(verify_ev.run_length().warmup_revolutions, 3) +
-                                             " + " + fmt(verify_ev.run_length().steady_revolutions, 3) + " revolutions"
-                                       : std::string()) +
-      "); speed sweep: DEM at " + std::to_string(sweep_inputs.size()) + " more speeds; " + std::to_string(workers) + " run(s) at a time, " +
-      std::to_string(threads_per_run) + " thread(s) each");
+  say("verification: DEM run at the optimum, " + fmt(target_rpm, 4) + " r/min (" +
+      verification_case_path.filename().string() +
+      (verify_ev.run_length().active()
+           ? ", " + fmt(vcase.conveyor.duration_s, 4) + " s = " + fmt(verify_ev.run_length().warmup_revolutions, 3) +
+                 " + " + fmt(verify_ev.run_length().steady_revolutions, 3) + " revolutions" +
+                 (verify_ev.run_length().max_revolutions > 0
+                      ? ", extended up to " + fmt(verify_ev.run_length().max_revolutions, 3) +
+                            " when the cut leaves fewer steady ones"
+                      : std::string())
+           : std::string()) +
+      "); speed sweep: DEM at " + std::to_string(sweep_inputs.size()) + " more speeds; " + std::to_string(workers) +
+      " run(s) at a time, " + std::to_string(threads_per_run) + " thread(s) each");
   DemRunOptions vro;
   vro.out_dir = options.out_dir / "verification";
   vro.vtk_every = dense_vtk ? 1 : options.vtk_every;
@@ -979,20 +985,35 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
                         std::to_string(vrun.result.mass_flow.estimate.batches) + ") than it asked for (" +
                         std::to_string(vcase.conveyor.batches) + "): its interval rests on fewer revolutions");
   if (verify_ev.run_length().active() && verification_revolutions + 1e-9 < verify_ev.run_length().steady_revolutions)
-    out.notes.push_back("the verification run has " + fmt(verification_revolutions, 3) + " steady revolutions after its truncation, fewer than the " +
-                        fmt(verify_ev.run_length().steady_revolutions, 3) + " asked for ([verification] steady_revolutions): the start took longer than " +
-                        fmt(verify_ev.run_length().warmup_revolutions, 3) + " revolutions");
+    out.notes.push_back(
+        "the verification run has " + fmt(verification_revolutions, 3) +
+        " steady revolutions after its truncation, fewer than the " +
+        fmt(verify_ev.run_length().steady_revolutions, 3) + " asked for ([verification] steady_revolutions), after " +
+        fmt(vrun.result.simulated_time_s / revolution_s, 3) + " revolutions in all" +
+        (verify_ev.run_length().max_revolutions > 0
+             ? " ([verification] max_revolutions = " + fmt(verify_ev.run_length().max_revolutions, 3) + ")"
+             : std::string(" (no extension: [verification] max_revolutions = 0)")));
   md << "## 3. Verification: DEM at the optimum\n\n"
-     << (full_mode ? "The hopper-fed full conveyor" : "The periodic slice (a proxy of the hopper-fed conveyor, not the measured system)") << " `"
-     << verification_case_path.filename().string() << "`" << (vcase.conveyor.prefill_fill_level > 0 ? ", pre-filled," : "") << " at the calibrated point: "
-     << fmt(vcase.conveyor.duration_s, 4) << " s simulated, " << fmt(verification_revolutions, 3) << " revolutions of steady flow after the truncation at "
-     << fmt(vrun.result.steady_start_s, 3) << " s. Mass flow " << fmt(out.dem_kg_s, 5) << " ± " << fmt(out.ci95_kg_s, 3) << " kg/s (batch means of "
-     << vrun.result.mass_flow.estimate.batches << " batches, " << fmt(100 * vcase.conveyor.confidence, 3) << " % CI, "
-     << fmt(100 * out.ci95_kg_s / std::abs(out.dem_kg_s), 3) << " % of the flow) against the measured " << fmt(target, 4)
-     << " kg/s: relative error " << fmt(100 * out.relative_error, 3) << " % (" << (std::abs(out.relative_error) <= 0.02 ? "within" : "**outside**")
+     << (full_mode ? "The hopper-fed full conveyor"
+                   : "The periodic slice (a proxy of the hopper-fed conveyor, not the measured system)")
+     << " `" << verification_case_path.filename().string() << "`"
+     << (vcase.conveyor.prefill_fill_level > 0 ? ", pre-filled," : "")
+     << " at the calibrated point: " << fmt(vrun.result.simulated_time_s, 4) << " s simulated"
+     << (vrun.result.extensions > 0
+             ? " (" + fmt(vcase.conveyor.duration_s, 4) + " s planned, extended " +
+                   std::to_string(vrun.result.extensions) + " time(s) because the truncation left fewer than " +
+                   fmt(verify_ev.run_length().steady_revolutions, 3) + " steady revolutions)"
+             : std::string())
+     << ", " << fmt(verification_revolutions, 3) << " revolutions of steady flow after the truncation at "
+     << fmt(vrun.result.steady_start_s, 3) << " s. Mass flow " << fmt(out.dem_kg_s, 5) << " ± " << fmt(out.ci95_kg_s, 3)
+     << " kg/s (batch means of " << vrun.result.mass_flow.estimate.batches << " batches, "
+     << fmt(100 * vcase.conveyor.confidence, 3) << " % CI, " << fmt(100 * out.ci95_kg_s / std::abs(out.dem_kg_s), 3)
+     << " % of the flow) against the measured " << fmt(target, 4) << " kg/s: relative error "
+     << fmt(100 * out.relative_error, 3) << " % (" << (std::abs(out.relative_error) <= 0.02 ? "within" : "**outside**")
      << " the 2 % acceptance band). The reduced model predicted " << fmt(band.value, 5) << " kg/s"
-     << (pi_has_width ? std::string(out.dem_kg_s >= band.low && out.dem_kg_s <= band.high ? " (the DEM run lies inside its PI)"
-                                                                                            : " (the DEM run lies **outside** its PI)")
+     << (pi_has_width ? std::string(out.dem_kg_s >= band.low && out.dem_kg_s <= band.high
+                                        ? " (the DEM run lies inside its PI)"
+                                        : " (the DEM run lies **outside** its PI)")
                       : std::string())
      << ". Run files and the VTK series: `verification/` (conveyor.pvd).\n\n";
   if (options.vtk_every > 0) {
@@ -1161,18 +1182,25 @@ CalibrationStudyOutcome run_calibration_study(const CalibrationStudyOptions& opt
       {"calibration_sd_kg_s", band.basis == "surrogate" ? io::json_number(band.calibration_sd_kg_s) : io::Json(nullptr)},
       {"residual_sd_kg_s", band.basis == "surrogate" ? io::json_number(band.residual_sd_kg_s) : io::Json(nullptr)},
       {"verification_inside_pi", pi_has_width ? io::Json(out.dem_kg_s >= band.low && out.dem_kg_s <= band.high) : io::Json(nullptr)}};
-  summary["verification"] = {{"dem_kg_s", io::json_number(out.dem_kg_s)}, {"ci95_kg_s", io::json_number(out.ci95_kg_s)},
-                             {"relative_error", io::json_number(out.relative_error)}, {"steady", steady},
-                             {"rpm", target_rpm}, {"dem_parameters", number_map(dem_point)},
-                             {"mode", full_mode ? "full" : "periodic"}, {"case", model_relative(verification_case_path)},
-                             {"revolutions", io::json_number(verification_revolutions)},
-                             {"duration_s", io::json_number(vcase.conveyor.duration_s)},
-                             {"steady_start_s", io::json_number(vrun.result.steady_start_s)},
-                             {"batches", vrun.result.mass_flow.estimate.batches},
-                             {"ci95_relative", io::json_number(out.ci95_kg_s / std::abs(out.dem_kg_s))},
-                             {"within_2_percent", std::abs(out.relative_error) <= 0.02},
-                             // The campaign's surrogate is fitted on full-conveyor runs; no slice run enters the main job.
-                             {"slice_proxy", full_mode ? io::Json(nullptr) : io::Json("the verification ran on a periodic slice (a proxy)")}};
+  summary["verification"] = {
+      {"dem_kg_s", io::json_number(out.dem_kg_s)},
+      {"ci95_kg_s", io::json_number(out.ci95_kg_s)},
+      {"relative_error", io::json_number(out.relative_error)},
+      {"steady", steady},
+      {"rpm", target_rpm},
+      {"dem_parameters", number_map(dem_point)},
+      {"mode", full_mode ? "full" : "periodic"},
+      {"case", model_relative(verification_case_path)},
+      {"revolutions", io::json_number(verification_revolutions)},
+      {"duration_s", io::json_number(vrun.result.simulated_time_s)},
+      {"planned_duration_s", io::json_number(vcase.conveyor.duration_s)},
+      {"extensions", vrun.result.extensions},
+      {"steady_start_s", io::json_number(vrun.result.steady_start_s)},
+      {"batches", vrun.result.mass_flow.estimate.batches},
+      {"ci95_relative", io::json_number(out.ci95_kg_s / std::abs(out.dem_kg_s))},
+      {"within_2_percent", std::abs(out.relative_error) <= 0.02},
+      // The campaign's surrogate is fitted on full-conveyor runs; no slice run enters the main job.
+      {"slice_proxy", full_mode ? io::Json(nullptr) : io::Json("the verification ran on a periodic slice (a proxy)")}};
   summary["reference_study_findings"] = ref.findings.size();
   summary["notes"] = out.notes;
   summary["wall_s"] = out.wall_s;

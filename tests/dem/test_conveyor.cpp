@@ -29,6 +29,26 @@ ConveyorCase tiny_periodic(int direction, Handedness hand) {
   return c;
 }
 
+// The slice's spheres and screw as a 0.2 m full conveyor with a 0.1 m feed section under a hopper, empty start.
+ConveyorCase tiny_full() {
+  ConveyorCase c = tiny_periodic(1, Handedness::Right);
+  c.mode = ConveyorMode::full;
+  c.screw.flight_start_m = 0.0;
+  c.screw.flight_end_m = 0.2;
+  c.screw.shaft_start_m = 0.0;
+  c.screw.shaft_end_m = 0.2;
+  c.tube_start_m = 0.0;
+  c.tube_end_m = 0.2;
+  c.feed_length_m = 0.1;
+  c.hopper.width_m = 0.08;
+  c.hopper.height_m = 0.08;
+  c.hopper.max_per_feed = 60;
+  c.hopper.feed_interval_s = 0.05;
+  c.duration_s = 1.2;
+  c.output_interval_s = 0.02;
+  return c;
+}
+
 }  // namespace
 
 TEST(Conveyor, PeriodicSliceConveysWhereTheHandAndSensePredict) {
@@ -82,21 +102,7 @@ TEST(Conveyor, PeriodicSliceConveysWhereTheHandAndSensePredict) {
 }
 
 TEST(Conveyor, FullConveyorMassBalanceIsExactAtEveryOutputStep) {
-  ConveyorCase c = tiny_periodic(1, Handedness::Right);
-  c.mode = ConveyorMode::full;
-  c.screw.flight_start_m = 0.0;
-  c.screw.flight_end_m = 0.2;
-  c.screw.shaft_start_m = 0.0;
-  c.screw.shaft_end_m = 0.2;
-  c.tube_start_m = 0.0;
-  c.tube_end_m = 0.2;
-  c.feed_length_m = 0.1;
-  c.hopper.width_m = 0.08;
-  c.hopper.height_m = 0.08;
-  c.hopper.max_per_feed = 60;
-  c.hopper.feed_interval_s = 0.05;
-  c.duration_s = 1.2;
-  c.output_interval_s = 0.02;
+  const ConveyorCase c = tiny_full();
   const ConveyorResult r = run_conveyor(c);
   // The ledger threw at any output step where inserted != in system + discharged; here the final state.
   EXPECT_EQ(r.ledger.inserted_count(), r.in_system_count + r.ledger.discharged_count());
@@ -114,6 +120,34 @@ TEST(Conveyor, FullConveyorMassBalanceIsExactAtEveryOutputStep) {
   EXPECT_GE(sensed + 1e-12, r.ledger.discharged_mass_kg() - 1e-9);
 }
 
+TEST(Conveyor, FullConveyorRunGoesOnUntilItHasTheSteadyRevolutionsAsked) {
+  // An empty start of 2 revolutions cannot leave 3 steady ones after its MSER cut (at most half of the
+  // revolutions go, and the fill is still rising): the run must go on, by whole revolutions, until the analysis
+  // leaves 3 or the cap of 6 is reached.
+  ConveyorCase c = tiny_full();
+  const double revolution_s = 60.0 / c.speed_rpm;
+  c.duration_s = 2 * revolution_s;
+  c.min_steady_revolutions = 3;
+  c.max_duration_s = 6 * revolution_s;
+  const ConveyorResult r = run_conveyor(c);
+  EXPECT_GE(r.extensions, 1u);
+  const double revolutions = r.simulated_time_s / revolution_s;
+  EXPECT_NEAR(revolutions, std::round(revolutions), r.time_step_s / revolution_s + 1e-9);
+  EXPECT_LE(revolutions, 6.0 + 1e-6);
+  const double steady = static_cast<double>(r.mass_flow.cycles - r.mass_flow.warmup_cycles);
+  EXPECT_TRUE(steady >= 3.0 || revolutions >= 6.0 - 1e-6) << steady << " steady of " << revolutions;
+  // The extension decides only when the loop stops: a run planned that long from the start is the same run.
+  ConveyorCase planned = c;
+  planned.duration_s = std::round(revolutions) * revolution_s;
+  planned.min_steady_revolutions = 0.0;
+  planned.max_duration_s = 0.0;
+  const ConveyorResult p = run_conveyor(planned);
+  EXPECT_EQ(p.extensions, 0u);
+  ASSERT_EQ(p.samples.size(), r.samples.size());
+  EXPECT_EQ(p.mass_flow_kg_s, r.mass_flow_kg_s);
+  EXPECT_EQ(p.mass_flow.warmup_cycles, r.mass_flow.warmup_cycles);
+}
+
 TEST(Conveyor, BadCasesAreRejectedWithTheKey) {
   ConveyorCase c = tiny_periodic(1, Handedness::Right);
   c.tube_inner_diameter_m = 0.1;
@@ -122,6 +156,22 @@ TEST(Conveyor, BadCasesAreRejectedWithTheKey) {
     FAIL() << "expected InputError";
   } catch (const auger::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("tube.inner_diameter_m"), std::string::npos) << e.what();
+  }
+  c = tiny_periodic(1, Handedness::Right);
+  c.min_steady_revolutions = 4;  // the extension counts the full conveyor's revolutions only
+  try {
+    run_conveyor(c);
+    FAIL() << "expected InputError";
+  } catch (const auger::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("run.min_steady_revolutions"), std::string::npos) << e.what();
+  }
+  c = tiny_full();
+  c.max_duration_s = 0.5 * c.duration_s;
+  try {
+    run_conveyor(c);
+    FAIL() << "expected InputError";
+  } catch (const auger::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("run.max_duration_s"), std::string::npos) << e.what();
   }
   c = tiny_periodic(1, Handedness::Right);
   c.fill_level = 1.6;

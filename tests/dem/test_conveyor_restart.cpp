@@ -161,10 +161,15 @@ std::vector<std::string> leftovers_beside(const fs::path& dir) {
 }
 
 void check_restart(ConveyorMode mode, std::size_t every, std::size_t stop_after, bool with_kill_leftover = false,
-                   double prefill = 0.0) {
+                   double prefill = 0.0, bool extended = false) {
   ConveyorCase c = tiny(mode);
   c.prefill_fill_level = prefill;
   if (prefill > 0.0) c.name += "_prefilled";
+  if (extended) {  // 2 revolutions planned, 3 steady ones asked after the cut: the run goes on
+    c.duration_s = 2 * 60.0 / c.speed_rpm;
+    c.min_steady_revolutions = 3;
+    c.max_duration_s = 6 * 60.0 / c.speed_rpm;
+  }
   const fs::path dir_a = scratch(c.name + "_a"), dir_b = scratch(c.name + "_b");
   ConveyorRunControl uninterrupted;
   uninterrupted.threads = 1;
@@ -172,13 +177,20 @@ void check_restart(ConveyorMode mode, std::size_t every, std::size_t stop_after,
   uninterrupted.checkpoint_dir = dir_a.string();
   const Final a = run(c, uninterrupted);
   ASSERT_FALSE(a.result.interrupted);
+  if (extended) {
+    ASSERT_GE(a.result.extensions, 1u);
+    ASSERT_GT(a.result.simulated_time_s, c.duration_s + 0.32);  // the stop below falls inside the extension
+  }
 
   ConveyorRunControl first = uninterrupted;
   first.checkpoint_dir = dir_b.string();
   first.stop_after_checkpoints = stop_after;
   const Final part = run(c, first);
   ASSERT_TRUE(part.result.interrupted);
-  EXPECT_LT(part.result.simulated_time_s, c.duration_s);
+  EXPECT_LT(part.result.simulated_time_s, a.result.simulated_time_s);
+  if (extended) {
+    EXPECT_GT(part.result.simulated_time_s, c.duration_s);
+  }
   EXPECT_TRUE(fs::exists(dir_b / "engine.ckpt"));
   EXPECT_TRUE(fs::exists(dir_b / "conveyor.state"));
 
@@ -192,6 +204,7 @@ void check_restart(ConveyorMode mode, std::size_t every, std::size_t stop_after,
   ASSERT_FALSE(b.result.interrupted);
   EXPECT_GT(b.result.resumed_at_s, 0.0);
   expect_identical(a, b);
+  EXPECT_EQ(a.result.extensions, b.result.extensions);
   if (with_kill_leftover) {
     EXPECT_FALSE(fs::exists(leftover)) << "the killed writer's staging directory stayed";
   }
@@ -207,6 +220,12 @@ TEST(ConveyorRestart, FullConveyorResumedMidwayMatchesTheUninterruptedRunBitForB
   // Checkpoints every 8 output steps (0.32 s); stopped after the second (0.64 s), when spheres have been
   // discharged, deleted from the engine and fed again.
   check_restart(ConveyorMode::full, 8, 2);
+}
+
+TEST(ConveyorRestart, ExtendedFullConveyorResumedInItsExtensionMatchesTheUninterruptedRun) {
+  // 2 revolutions (0.8 s) planned and extended (run.min_steady_revolutions): checkpoints every 0.32 s, stopped
+  // after the third (0.96 s), past the planned end; the resumed run must end where the uninterrupted one ends.
+  check_restart(ConveyorMode::full, 8, 3, false, 0.0, true);
 }
 
 TEST(ConveyorRestart, PrefilledFullConveyorResumedMidwayMatchesTheUninterruptedRunBitForBit) {

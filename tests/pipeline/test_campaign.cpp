@@ -316,6 +316,19 @@ TEST(CampaignCard, SchemaRejectsBadCards) {
   std::string dem = card_text;
   dem.replace(dem.find("\"analytic\""), 10, "\"dem\"");
   EXPECT_THROW(parse_campaign_card(dem, "dem.toml"), auger::InputError);  // backend dem names no [dem] case
+  // an extension cap below the planned run: named with its key and the fix
+  std::string cap = card_text;
+  cap += "warmup_revolutions = 3\nsteady_revolutions = 10\nmax_revolutions = 12\n";
+  try {
+    parse_campaign_card(cap, "cap.toml");
+    FAIL() << "expected InputError";
+  } catch (const auger::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("[verification] max_revolutions"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("at least warmup_revolutions + steady_revolutions"), std::string::npos)
+        << e.what();
+  }
+  cap.replace(cap.find("max_revolutions = 12"), 20, "max_revolutions = 13");
+  EXPECT_NO_THROW(parse_campaign_card(cap, "cap.toml"));
 }
 
 TEST(CampaignCard, BuiltInCardsLoad) {

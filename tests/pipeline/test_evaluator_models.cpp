@@ -167,7 +167,17 @@ TEST(DemEvaluator, RunLengthInRevolutionsSetsDurationAndBatchesPerSpeed) {
     const auto c = ev.case_for(in);
     EXPECT_NEAR(c.conveyor.duration_s, 12.0 * 60.0 / rpm, 1e-12) << rpm;  // (2 + 10) revolutions of 60/n s
     EXPECT_EQ(c.conveyor.batches, 10u) << rpm;                            // one batch per steady revolution
+    EXPECT_EQ(c.conveyor.min_steady_revolutions, 0.0) << rpm;             // no extension asked
   }
+  // With max_revolutions the run may go on to that many revolutions until its cut leaves the steady ones asked.
+  const std::string version_fixed = ev.version();
+  ev.set_run_length({2.0, 10.0, 16.0});
+  EXPECT_NE(ev.version(), version_fixed);  // an extensible run is another run for the cache
+  in.speed_rpm = 120.0;
+  const auto extensible = ev.case_for(in);
+  EXPECT_NEAR(extensible.conveyor.duration_s, 12.0 * 0.5, 1e-12);
+  EXPECT_EQ(extensible.conveyor.min_steady_revolutions, 10.0);
+  EXPECT_NEAR(extensible.conveyor.max_duration_s, 16.0 * 0.5, 1e-12);
   ev.set_run_length({1.5, 3.0});
   in.speed_rpm = 80;
   EXPECT_NEAR(ev.case_for(in).conveyor.duration_s, 4.5 * 0.75, 1e-12);
@@ -185,6 +195,9 @@ TEST(CampaignCard, StudyCardVerifiesOnTheFullConveyorForTenRevolutions) {
   const auto c = load_campaign_card(models / "campaigns" / "wheat_flour_study.toml");
   EXPECT_EQ(c.verification_case.filename(), "study_full.toml");
   EXPECT_GE(c.verification_run_length.steady_revolutions, 10.0);
+  // its run goes on when the cut leaves fewer than 10 steady revolutions
+  EXPECT_GT(c.verification_run_length.max_revolutions,
+            c.verification_run_length.warmup_revolutions + c.verification_run_length.steady_revolutions);
   EXPECT_TRUE(c.sweep_run_length.active());
   EXPECT_GE(c.sweep_speeds_rpm.size(), 5u);
 }

@@ -53,6 +53,8 @@ class ProgressStage {
   void update(double done, const std::string& detail = {});
   /// Counts `units` as done without adding them to the rate.
   void skip(double units, const std::string& detail = {});
+  /// Raises the total (a run extended past its planned length); the ETA follows.
+  void extend_total(double total);
   /// Reports the stage finished at done = total.
   void finish(const std::string& detail = {});
   /// Reports the stage finished at `done` (a stage that stopped short, e.g. a fill that placed fewer spheres).

@@ -92,6 +92,11 @@ struct ConveyorCase {
   ContactSpec contacts;
   double bulk_density_kg_m3 = 500.13;  ///< of the bulk (from the fill-and-scrape calibration): fill ratio = holdup / (ρ_b V_free)
   double duration_s = 1.0;
+  /// Full conveyor: when the run's revolution-synchronous steady-state analysis leaves fewer steady revolutions
+  /// than this after its MSER cut, the run goes on by the missing revolutions (and again) up to max_duration_s.
+  /// 0: the run stops at duration_s.
+  double min_steady_revolutions = 0.0;
+  double max_duration_s = 0.0;         ///< cap of the extension (0: 2 × duration_s)
   double sample_interval_s = 0.01;     ///< time window of the flow samples
   double output_interval_s = 0.05;     ///< mass-balance check, progress line, frame (when asked)
   double rayleigh_fraction = 0.2;
@@ -160,6 +165,7 @@ struct ConveyorResult {
   double revolution_period_s = 0.0;    ///< 60/|n|: the cycle of the full conveyor's steady-state batches
   double sample_interval_s = 0.0;      ///< window used: the card's (periodic) or revolution / round(revolution / card's)
   bool interrupted = false;            ///< stopped after ConveyorRunControl::stop_after_checkpoints (no analysis)
+  std::size_t extensions = 0;          ///< times the run went past run.duration_s (run.min_steady_revolutions)
   double resumed_at_s = -1.0;          ///< time of the checkpoint the run continued from (-1: a fresh run)
   double mean_overlap_ratio = 0.0;     ///< mean over the steady samples of the sample's mean overlap δ/r
   double max_overlap_ratio = 0.0;      ///< largest overlap δ/r of any steady sample

@@ -19,6 +19,9 @@ namespace auger::pipeline {
 struct DemRunLength {
   double warmup_revolutions = 0.0;  ///< allowance for the start (pre-fill settling), cut by the MSER truncation
   double steady_revolutions = 0.0;  ///< revolutions wanted after the cut (the one-revolution batches)
+  /// > 0: a full-conveyor run whose cut leaves fewer than steady_revolutions goes on, to at most this many in all
+  /// (run.min_steady_revolutions and run.max_duration_s of the case); 0: it stops at warm-up + steady.
+  double max_revolutions = 0.0;
   bool active() const { return steady_revolutions > 0.0; }
   double duration_s(double speed_rpm) const;
 };
