@@ -218,9 +218,12 @@ void Simulation::prepare() {
   // reach at the last list build (wall_search_mask_; the first 32 walls); every other wall for all particles.
   static_wall_.assign(walls_.size(), 0);
   all_walls_static_ = true;
+  masked_wall_speed_m_s_ = 0.0;
   for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
-    static_wall_[wi] = (wi < 32 && walls_[wi]->surface_fixed()) ? 1 : 0;
+    const double speed = walls_[wi]->surface_speed_bound_m_s();
+    static_wall_[wi] = (wi < 32 && std::isfinite(speed)) ? 1 : 0;
     all_walls_static_ = all_walls_static_ && static_wall_[wi] != 0;
+    if (static_wall_[wi]) masked_wall_speed_m_s_ = std::max(masked_wall_speed_m_s_, speed);
   }
   wall_slot_key_.resize(n * wall_slots, 0);
   wall_slot_history_.resize(n * wall_slots);
@@ -463,6 +466,9 @@ void Simulation::build_wall_masks() {
   near_wall_particles_.clear();
   if (wall_count == 0) return;
   const double reach = wall_range_m_ + list_.skin();
+  // The masks hold for the walls where they are now (a moving wall is then rebuilt on before it moves skin/2).
+  for (auto& wall : walls_) wall->set_time(time_);
+  wall_mask_time_s_ = time_;
   std::vector<WallContact> buffer;
   for (std::size_t i = 0; i < n; ++i) {
     std::uint32_t mask = 0;
@@ -1399,7 +1405,9 @@ void Simulation::advance(bool drift_next) {
   const double skin = list_.skin();
   // Same test as NeighborList::needs_rebuild: some particle moved more than skin/2 (NaN compares false, and
   // is caught by the finite check below).
-  if (force_rebuild_ || !have_reference || max_displacement2 > 0.25 * skin * skin) {
+  // Same test for the masked moving walls (the screw): rebuilt before their surface can have moved skin/2.
+  const bool walls_moved = masked_wall_speed_m_s_ * (time_ - wall_mask_time_s_) > 0.5 * skin;
+  if (force_rebuild_ || !have_reference || max_displacement2 > 0.25 * skin * skin || walls_moved) {
     const bool periodic_sort = settings_.sort_every_rebuilds > 0 &&
                                rebuilds_ % static_cast<std::size_t>(settings_.sort_every_rebuilds) == 0;
     rebuild(force_sort_ || periodic_sort);

@@ -17,6 +17,7 @@
 //  * Rotation: angle θ about +axis (right-hand rule), θ(t) = initial angle + ω t, ω = 2π·speed_rpm/60 (the sign of
 //    speed_rpm gives the sense). A body point at θ = 0 is rotated by θ in the lab.
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -97,6 +98,10 @@ class HelicoidScrew final : public Wall {
   void set_angle(double angle_rad) noexcept { angle_rad_ = angle_rad; }
   /// angle = initial angle + ω·time.
   void set_time(double time_s) override { angle_rad_ = initial_angle_rad_ + omega_rad_s_ * time_s; }
+  /// A rigid turn about the axis: no surface point moves faster than |ω| times the flight's outer radius.
+  double surface_speed_bound_m_s() const override {
+    return std::abs(omega_rad_s_) * 0.5 * geometry_.flight_outer_diameter_m;
+  }
   /// The screw turns rigidly about its axis: rolling resistance uses the spin relative to it.
   Vec3 angular_velocity_rad_s() const override { return axis_ * omega_rad_s_; }
 

@@ -4,6 +4,7 @@
 // `find_contacts` once per wall per particle (virtual dispatch per wall and particle, never per particle pair),
 // turns each reported point into a sphere–wall contact (wall radius and mass infinite) and keeps the contact's
 // history keyed by (particle id, wall index, patch).
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,14 @@ class Wall {
   /// particles that were within reach at the last neighbour-list build. False (the safe default) for walls that
   /// move, deform or can be enabled between steps.
   virtual bool surface_fixed() const { return false; }
+
+  /// An upper bound of the speed of every surface point [m/s], for a rigid wall whose motion is known in advance and
+  /// whose contacts never switch on or off (a screw turning at a constant speed). Finite: the engine searches it, as
+  /// a fixed surface, only for the particles within reach at the last list build, and rebuilds the list before the
+  /// surface can have moved half a skin. Infinite (the default): searched for every particle at every step.
+  virtual double surface_speed_bound_m_s() const {
+    return surface_fixed() ? 0.0 : std::numeric_limits<double>::infinity();
+  }
 
   /// One line naming the wall and its parameters, for logs and error messages.
   virtual std::string describe() const = 0;
