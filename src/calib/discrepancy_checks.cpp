@@ -82,6 +82,51 @@ GlsT gls_t(const Eigen::VectorXd& e, const Eigen::MatrixXd& x, Eigen::Index j, c
   return g;
 }
 
+/// Weighted least squares with the stated per-row sd as known (w = 1/sd^2): z test of coefficient `j` of e ~ X, its
+/// standard error from (X'WX)^-1 alone (no scale estimated from the residuals). Unavailable when X is rank deficient.
+GlsT known_sd_z(const Eigen::VectorXd& e, const Eigen::MatrixXd& x, Eigen::Index j, const Eigen::VectorXd& sd) {
+  GlsT g;
+  const Eigen::VectorXd w = sd.array().square().inverse().matrix();
+  const Eigen::MatrixXd xtwx = x.transpose() * w.asDiagonal() * x;
+  const Eigen::FullPivLU<Eigen::MatrixXd> lu(xtwx);
+  if (lu.rank() < x.cols()) return g;
+  const Eigen::MatrixXd inv = lu.inverse();
+  const Eigen::VectorXd b = inv * (x.transpose() * w.asDiagonal() * e);
+  const double se = std::sqrt(inv(j, j));
+  if (!(se > 0)) return g;
+  g.available = true;
+  g.t = b(j) / se;
+  g.p = stats::normal_two_sided_p(g.t);
+  return g;
+}
+
+/// An effect counts only when it stands out both of the residuals' own scatter (GLS t) and of the sd stated for
+/// each row (known-variance z): the larger p of the two. Without stated sds, the GLS test alone.
+GlsT against_both(const GlsT& gls, const Eigen::VectorXd* sd, const Eigen::VectorXd& e, const Eigen::MatrixXd& x,
+                  Eigen::Index j) {
+  if (sd == nullptr) return gls;
+  const GlsT known = known_sd_z(e, x, j, *sd);
+  if (!known.available) return gls;
+  if (!gls.available || known.p > gls.p) return known;
+  return gls;
+}
+
+/// Residuals against the sd stated for each row: chi^2 = sum (e_i / sd_i)^2 on n - k degrees of freedom (upper tail:
+/// residuals larger than the measurement's own uncertainty allows).
+ResidualCheck fit_against_stated_sd(const Eigen::VectorXd& e, const Eigen::VectorXd& sd, int k) {
+  ResidualCheck c;
+  c.name = "stated_sd";
+  const double dof = static_cast<double>(e.size() - k);
+  if (dof < 1) {
+    c.note = "no degrees of freedom left";
+    return c;
+  }
+  c.available = true;
+  c.statistic = (e.array() / sd.array()).square().sum();
+  c.p_value = stats::chi2_upper_p(c.statistic, dof);
+  return c;
+}
+
 ResidualCheck from_t(const std::string& name, const GlsT& g, const std::string& note) {
   ResidualCheck c;
   c.name = name;
@@ -224,25 +269,31 @@ ResidualChecks check_residuals(const MeasuredData& data, const Eigen::VectorXd& 
   const double rho = r.ar1_rho;
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(n), z = standardised(data.speed_rpm);
   const int levels = *std::max_element(speed_group.begin(), speed_group.end()) + 1;
+  // Stated per-row sds (std_kg_s, all positive): the tests of a mean effect also judge it against them.
+  const bool stated = data.std_kg_s.size() == n && n > 0 && (data.std_kg_s.array() > 0).all();
+  r.stated_sd_used = stated;
+  const Eigen::VectorXd* sd = stated ? &data.std_kg_s : nullptr;
 
-  r.checks.push_back(from_t("bias", gls_t(e, ones, 0, order, rho), "too few rows"));
+  r.checks.push_back(from_t("bias", against_both(gls_t(e, ones, 0, order, rho), sd, e, ones, 0), "too few rows"));
   r.checks.push_back(lack_of_fit(e, speed_group, fitted_parameters, order, rho));
+  if (stated) r.checks.push_back(fit_against_stated_sd(e, data.std_kg_s, fitted_parameters));
   r.checks.push_back(runs_by_speed(data, e, order, rho));
   Eigen::MatrixXd x2(n, 2);
   x2 << ones, z;
-  r.checks.push_back(from_t("speed_trend", gls_t(e, x2, 1, order, rho), "too few rows"));
+  r.checks.push_back(from_t("speed_trend", against_both(gls_t(e, x2, 1, order, rho), sd, e, x2, 1), "too few rows"));
   if (levels >= 4) {
     Eigen::MatrixXd x3(n, 3);
     x3 << ones, z, z.array().square().matrix();
-    r.checks.push_back(from_t("speed_curvature", gls_t(e, x3, 2, order, rho), "too few rows"));
+    r.checks.push_back(
+        from_t("speed_curvature", against_both(gls_t(e, x3, 2, order, rho), sd, e, x3, 2), "too few rows"));
   }
   for (const auto& c : data.covariates) {
     const Eigen::VectorXd x = column(c);
     if (!(x.maxCoeff() > x.minCoeff())) continue;
     Eigen::MatrixXd xc(n, 2);
     xc << ones, standardised(x);
-    r.checks.push_back(
-        from_t(c.name == time_column ? "time_trend" : "trend_" + c.name, gls_t(e, xc, 1, order, rho), "too few rows"));
+    r.checks.push_back(from_t(c.name == time_column ? "time_trend" : "trend_" + c.name,
+                              against_both(gls_t(e, xc, 1, order, rho), sd, e, xc, 1), "too few rows"));
   }
   int available = 0;
   for (const auto& c : r.checks) available += c.available ? 1 : 0;

@@ -15,7 +15,8 @@
 namespace auger::calib {
 
 struct ResidualCheck {
-  std::string name;      ///< bias, lack_of_fit, runs_by_speed, speed_trend, speed_curvature, time_trend, trend_<column>
+  std::string
+      name;  ///< bias, lack_of_fit, stated_sd, runs_by_speed, speed_trend, speed_curvature, time_trend, trend_<column>
   double statistic = 0;  ///< t, F or z
   double p_value = 1;
   bool available = false;
@@ -27,6 +28,9 @@ struct ResidualChecks {
   std::vector<ResidualCheck> checks;
   bool ar1_modelled = false;  ///< time_s present and enough rows: tests are GLS under AR(1)
   double ar1_rho = 0;         ///< the estimate used (0 when not modelled), clamped to [0, 0.95]
+  /// std_kg_s given for every row: bias and the trends must also stand out of those sds (known-variance WLS z test,
+  /// the larger p counts), and `stated_sd` (chi^2 of e/sd on n - k dof) tests whether the residuals exceed them.
+  bool stated_sd_used = false;
   double family_alpha = 0.05, per_check_alpha = 0.05;
   bool all_pass = true;
   /// Names of the failed checks.
