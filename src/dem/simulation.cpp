@@ -469,28 +469,52 @@ void Simulation::build_wall_masks() {
   // The masks hold for the walls where they are now (a moving wall is then rebuilt on before it moves skin/2).
   for (auto& wall : walls_) wall->set_time(time_);
   wall_mask_time_s_ = time_;
-  std::vector<WallContact> buffer;
-  for (std::size_t i = 0; i < n; ++i) {
-    std::uint32_t mask = 0;
-    for (std::size_t wi = 0; wi < wall_count && wi < 32; ++wi) {
-      if (!static_wall_[wi]) continue;
-      buffer.clear();
-      walls_[wi]->find_contacts(particles_.position_m[i], particles_.radius_m[i], reach, buffer);
-      if (!buffer.empty()) mask |= 1U << wi;
-    }
-    wall_search_mask_[i] = mask;
-    if (mask != 0U) near_wall_particles_.push_back(static_cast<std::uint32_t>(i));
-    // A slot of a static wall that will not be searched would be found unseen (and freed) by the next
-    // evaluation anyway: free it now, so that a particle that is not searched at all holds no slot.
-    std::uint32_t* keys = &wall_slot_key_[i * wall_slots];
-    for (int s = 0; s < wall_slots; ++s) {
-      if (keys[s] == 0U) continue;
-      const std::size_t wi = keys[s] >> 16;
-      if (wi < 32 && wi < wall_count && static_wall_[wi] && !(mask & (1U << wi))) {
-        keys[s] = 0U;
-        wall_slot_history_[i * wall_slots + s] = ContactHistory{};
+  // A masked wall with a bounding box is not queried for a sphere farther than its reach from the box.
+  const std::size_t masked = std::min<std::size_t>(wall_count, 32);
+  std::vector<Vec3> box_lo(masked), box_hi(masked);
+  std::vector<unsigned char> boxed(masked, 0);
+  for (std::size_t wi = 0; wi < masked; ++wi) {
+    if (static_wall_[wi]) boxed[wi] = walls_[wi]->bounding_box(box_lo[wi], box_hi[wi]) ? 1 : 0;
+  }
+  const bool parallel = n >= settings_.parallel_threshold && step_threads() > 1;
+  const auto loop_count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel num_threads(step_threads()) if (parallel)
+  {
+    std::vector<WallContact> buffer;
+#pragma omp for schedule(static)
+    for (std::ptrdiff_t ii = 0; ii < loop_count; ++ii) {
+      const auto i = static_cast<std::size_t>(ii);
+      const Vec3& x = particles_.position_m[i];
+      const double margin = particles_.radius_m[i] + reach;
+      std::uint32_t mask = 0;
+      for (std::size_t wi = 0; wi < masked; ++wi) {
+        if (!static_wall_[wi]) continue;
+        if (boxed[wi]) {
+          const Vec3 &lo = box_lo[wi], &hi = box_hi[wi];
+          if (x.x < lo.x - margin || x.x > hi.x + margin || x.y < lo.y - margin || x.y > hi.y + margin ||
+              x.z < lo.z - margin || x.z > hi.z + margin)
+            continue;
+        }
+        buffer.clear();
+        walls_[wi]->find_contacts(x, particles_.radius_m[i], reach, buffer);
+        if (!buffer.empty()) mask |= 1U << wi;
+      }
+      wall_search_mask_[i] = mask;
+      // A slot of a masked wall that will not be searched would be found unseen (and freed) by the next
+      // evaluation anyway: free it now, so that a particle that is not searched at all holds no slot.
+      std::uint32_t* keys = &wall_slot_key_[i * wall_slots];
+      for (int s = 0; s < wall_slots; ++s) {
+        if (keys[s] == 0U) continue;
+        const std::size_t wi = keys[s] >> 16;
+        if (wi < masked && static_wall_[wi] && !(mask & (1U << wi))) {
+          keys[s] = 0U;
+          wall_slot_history_[i * wall_slots + s] = ContactHistory{};
+        }
       }
     }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (wall_search_mask_[i] != 0U) near_wall_particles_.push_back(static_cast<std::uint32_t>(i));
   }
 }
 

@@ -95,6 +95,16 @@ void RectangleWall::find_contacts(const Vec3& centre, double radius, double rang
   out.push_back(WallContact{distance, n, closest, velocity_, 0});
 }
 
+bool RectangleWall::bounding_box(Vec3& lo, Vec3& hi) const {
+  if (!(velocity_ == Vec3{})) return false;
+  for (int k = 0; k < 3; ++k) {
+    const double extent = std::abs(u_[k]) * half_u_ + std::abs(v_[k]) * half_v_;
+    lo[k] = centre0_[k] - extent;
+    hi[k] = centre0_[k] + extent;
+  }
+  return true;
+}
+
 std::string RectangleWall::describe() const {
   return "rectangle centred at " + vec(centre_) + " with normal " + vec(normal_) + ", half-lengths " +
          format_value(half_u_) + " x " + format_value(half_v_) + " m, velocity " + vec(velocity_) + " m/s";

@@ -3,7 +3,11 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
+#include "auger/dem/conveyor_walls.hpp"
+#include "auger/dem/helicoid.hpp"
 #include "auger/dem/walls.hpp"
 
 using namespace auger::dem;
@@ -429,4 +433,76 @@ TEST(WallSurfaceFixed, OnlyWallsWhoseSurfaceStaysInPlaceAreFixed) {
   EXPECT_TRUE(BoxWall({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.1, 0.1, 0.1}, true, 0).surface_fixed());
   EXPECT_FALSE(BoxWall({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.1, 0.1, 0.1}, true, 0, BoxWall::all_faces, {},
                        {0, 0, 1.0}).surface_fixed());
+}
+
+namespace {
+
+// Every contact point that find_contacts reports, for spheres anywhere near the wall, lies in the wall's box.
+void expect_box_holds_contacts(const Wall& wall, const Vec3& around, double spread, unsigned seed) {
+  Vec3 lo, hi;
+  ASSERT_TRUE(wall.bounding_box(lo, hi)) << wall.describe();
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-spread, spread);
+  std::vector<WallContact> out;
+  std::size_t contacts = 0;
+  for (int k = 0; k < 20000; ++k) {
+    const Vec3 q = around + Vec3{u(rng), u(rng), u(rng)};
+    out.clear();
+    wall.find_contacts(q, 0.01, 0.01, out);
+    for (const WallContact& c : out) {
+      ++contacts;
+      for (int a = 0; a < 3; ++a) {
+        EXPECT_GE(c.point[a], lo[a] - 1e-12) << wall.describe() << " axis " << a;
+        EXPECT_LE(c.point[a], hi[a] + 1e-12) << wall.describe() << " axis " << a;
+      }
+    }
+  }
+  EXPECT_GT(contacts, 500u) << wall.describe();  // enough surface points were tried
+}
+
+}  // namespace
+
+TEST(WallBoundingBox, CylinderBoxIsTheClosedFormAndHoldsEveryContact) {
+  // Along x: [a0, a1] x [-R, R]^2 exactly; along a tilted axis: the end discs' extents R sqrt(1 - a_k^2).
+  Vec3 lo, hi;
+  cylinder_bounding_box({0, 0, 0}, {1, 0, 0}, -0.1, 0.3, 0.05, lo, hi);
+  EXPECT_DOUBLE_EQ(lo.x, -0.1);
+  EXPECT_DOUBLE_EQ(hi.x, 0.3);
+  EXPECT_DOUBLE_EQ(lo.y, -0.05);
+  EXPECT_DOUBLE_EQ(hi.z, 0.05);
+  const Vec3 axis = normalized_or_zero(Vec3{1, 2, 2});  // (1/3, 2/3, 2/3)
+  cylinder_bounding_box({0, 0, 0}, axis, 0.0, 0.3, 0.06, lo, hi);
+  EXPECT_NEAR(lo.x, -0.06 * std::sqrt(8.0 / 9.0), 1e-15);
+  EXPECT_NEAR(hi.y, 0.2 + 0.06 * std::sqrt(5.0 / 9.0), 1e-15);
+  const CylinderWall tube({0.01, -0.02, 0.03}, axis, 0.06, 0.0, 0.3, true, 0);
+  expect_box_holds_contacts(tube, Vec3{0.01, -0.02, 0.03} + axis * 0.15, 0.25, 1);
+}
+
+TEST(WallBoundingBox, RectangleBoxHoldsEveryContactAndAMovingOneHasNone) {
+  const RectangleWall plate({0.1, 0.2, 0.3}, {0.2, 1, 0.3}, {1, 0, 0}, 0.05, 0.02, 0);
+  expect_box_holds_contacts(plate, {0.1, 0.2, 0.3}, 0.1, 2);
+  const RectangleWall moving({0, 0, 0}, {0, 0, 1}, {1, 0, 0}, 0.05, 0.02, 0, {0, 0, 0.1});
+  Vec3 lo, hi;
+  EXPECT_FALSE(moving.bounding_box(lo, hi));  // the box of a translating wall changes with time
+}
+
+TEST(WallBoundingBox, ScrewAndShellBoxesHoldEveryContactAtAnyAngle) {
+  HelicoidGeometry g;
+  g.pitch_m = 0.1;
+  g.flight_outer_diameter_m = 0.1;
+  g.shaft_diameter_m = 0.03;
+  g.flight_start_m = 0.02;
+  g.flight_end_m = 0.3;
+  g.shaft_start_m = 0.0;
+  g.shaft_end_m = 0.32;
+  g.axis_origin = {0.01, 0.02, -0.01};
+  g.axis_direction = {0.2, 0.1, 1.0};
+  HelicoidScrew screw(g, 100.0);
+  const Vec3 axis = normalized_or_zero(g.axis_direction);
+  for (double t : {0.0, 0.13, 0.41}) {  // the box holds whatever the angle
+    screw.set_time(t);
+    expect_box_holds_contacts(screw, g.axis_origin + axis * 0.16, 0.2, 3);
+  }
+  const ShellCylinderWall shell({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, 0.06, 0.0, 0.3, 0);
+  expect_box_holds_contacts(shell, {0.15, 0, 0}, 0.2, 4);
 }

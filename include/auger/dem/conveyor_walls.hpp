@@ -24,6 +24,10 @@ class ShellCylinderWall final : public Wall {
   void set_enabled(bool enabled) noexcept { enabled_ = enabled; }
   bool enabled() const noexcept { return enabled_; }
   void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
+  bool bounding_box(Vec3& lo, Vec3& hi) const override {
+    cylinder_bounding_box(axis_point_, axis_, axial_min_, axial_max_, radius_, lo, hi);
+    return true;
+  }
   std::string describe() const override;
   /// Closest point of the shell surface to q (window excluded) and its distance.
   Vec3 closest_point(const Vec3& q, double& distance) const;

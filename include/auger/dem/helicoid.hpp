@@ -16,6 +16,7 @@
 //    end − t/2 and it is cut at both ends by a meridional half-plane (a flat rectangular end face).
 //  * Rotation: angle θ about +axis (right-hand rule), θ(t) = initial angle + ω t, ω = 2π·speed_rpm/60 (the sign of
 //    speed_rpm gives the sense). A body point at θ = 0 is rotated by θ in the lab.
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -101,6 +102,13 @@ class HelicoidScrew final : public Wall {
   /// A rigid turn about the axis: no surface point moves faster than |ω| times the flight's outer radius.
   double surface_speed_bound_m_s() const override {
     return std::abs(omega_rad_s_) * 0.5 * geometry_.flight_outer_diameter_m;
+  }
+  /// The cylinder of the flight's outer radius over the flight and the shaft, whatever the angle.
+  bool bounding_box(Vec3& lo, Vec3& hi) const override {
+    cylinder_bounding_box(geometry_.axis_origin, axis_, std::min(geometry_.flight_start_m, geometry_.shaft_start_m),
+                          std::max(geometry_.flight_end_m, geometry_.shaft_end_m),
+                          0.5 * std::max(geometry_.flight_outer_diameter_m, geometry_.shaft_diameter_m), lo, hi);
+    return true;
   }
   /// The screw turns rigidly about its axis: rolling resistance uses the spin relative to it.
   Vec3 angular_velocity_rad_s() const override { return axis_ * omega_rad_s_; }

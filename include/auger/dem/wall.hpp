@@ -4,6 +4,8 @@
 // `find_contacts` once per wall per particle (virtual dispatch per wall and particle, never per particle pair),
 // turns each reported point into a sphere–wall contact (wall radius and mass infinite) and keeps the contact's
 // history keyed by (particle id, wall index, patch).
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 #include <vector>
@@ -69,11 +71,33 @@ class Wall {
     return surface_fixed() ? 0.0 : std::numeric_limits<double>::infinity();
   }
 
+  /// An axis-aligned box holding every surface point the wall can have at any time; false when none is known (the
+  /// default). The engine skips the wall, without calling find_contacts, for a sphere farther than its reach from
+  /// the box when it builds the near-wall masks.
+  virtual bool bounding_box(Vec3& lo, Vec3& hi) const {
+    (void)lo;
+    (void)hi;
+    return false;
+  }
+
   /// One line naming the wall and its parameters, for logs and error messages.
   virtual std::string describe() const = 0;
 
  private:
   int material_id_ = 0;
 };
+
+/// The axis-aligned box of a cylinder of radius `radius_m` about the unit `axis` through `axis_point`, between axial
+/// coordinates a0 <= a1: the end centres extended by R·sqrt(1 − axis_k²) along each coordinate k (the extent of a
+/// disc of radius R normal to the axis), for Wall::bounding_box.
+inline void cylinder_bounding_box(const Vec3& axis_point, const Vec3& axis, double a0, double a1, double radius_m,
+                                  Vec3& lo, Vec3& hi) {
+  const Vec3 e0 = axis_point + axis * a0, e1 = axis_point + axis * a1;
+  for (int k = 0; k < 3; ++k) {
+    const double extent = radius_m * std::sqrt(std::max(0.0, 1.0 - axis[k] * axis[k]));
+    lo[k] = std::min(e0[k], e1[k]) - extent;
+    hi[k] = std::max(e0[k], e1[k]) + extent;
+  }
+}
 
 }  // namespace auger::dem

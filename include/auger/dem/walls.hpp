@@ -33,6 +33,8 @@ class RectangleWall final : public Wall {
   void set_time(double time_s) override;
   bool surface_fixed() const override { return velocity_ == Vec3{}; }
   void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
+  /// The rectangle's own box (corners centre ± u·half_u ± v·half_v) while it does not translate.
+  bool bounding_box(Vec3& lo, Vec3& hi) const override;
   std::string describe() const override;
 
  private:
@@ -51,6 +53,10 @@ class CylinderWall final : public Wall {
   Vec3 angular_velocity_rad_s() const override { return axis_ * omega_; }
   bool surface_fixed() const override { return true; }  // spinning about its own axis leaves it in place
   void find_contacts(const Vec3& centre, double radius, double range, std::vector<WallContact>& out) const override;
+  bool bounding_box(Vec3& lo, Vec3& hi) const override {
+    cylinder_bounding_box(axis_point_, axis_, axial_min_, axial_max_, radius_, lo, hi);
+    return true;
+  }
   std::string describe() const override;
 
  private:
