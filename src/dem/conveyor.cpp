@@ -1034,18 +1034,26 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     result.resumed_at_s = sim.time_s();
   }
   result.time_step_s = sim.time_step_s();
-  if (!resuming) t_end = t0 + c.duration_s;
-  // The extension (run.min_steady_revolutions): its cap, and the steady revolutions the analysis leaves so far.
-  const double t_cap = t0 + (c.max_duration_s > 0.0 ? c.max_duration_s : 2.0 * c.duration_s);
-  auto steady_revolutions_so_far = [&]() {
-    std::vector<double> flow, times;
-    for (const auto& s : result.samples) {
-      flow.push_back(s.mass_flow_kg_s);
-      times.push_back(s.time_s);
-    }
-    const auto e = cycle_steady_state_mean(flow, times, t0, 60.0 / c.speed_rpm, c.batches, c.confidence);
-    return static_cast<double>(e.cycles - e.warmup_cycles);
+  // One member of every sample so far, in time order.
+  auto series = [&](auto member) {
+    std::vector<double> v;
+    v.reserve(result.samples.size());
+    for (const auto& s : result.samples) v.push_back(member(s));
+    return v;
   };
+  auto sample_time = [](const FlowSample& s) { return s.time_s; };
+  // The steady-state analysis of the mass flow so far: the extension's test and the run's result. Full conveyor:
+  // the discharge pulsates once per revolution (the flight end passing the outlet), so batches are whole
+  // revolutions (cycle means, conveyor_statistics.hpp); the periodic slice has no such forcing at its flux average
+  // and keeps MSER-5 + batch means of the samples.
+  auto mass_flow_estimate = [&]() {
+    const std::vector<double> flow = series([](const FlowSample& s) { return s.mass_flow_kg_s; });
+    const std::vector<double> times = series(sample_time);
+    return periodic ? steady_state_mean(flow, times, c.batches, c.confidence)
+                    : cycle_steady_state_mean(flow, times, t0, 60.0 / c.speed_rpm, c.batches, c.confidence);
+  };
+  // The extension's cap (run.min_steady_revolutions, run.max_duration_s).
+  const double t_cap = t0 + (c.max_duration_s > 0.0 ? c.max_duration_s : 2.0 * c.duration_s);
   std::size_t checkpoints_written = 0;
   auto in_system = [&](std::int64_t& count, double& mass) {
     count = 0;
@@ -1182,7 +1190,8 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
     }
     // Extension: too few steady revolutions after the cut at t_end: go on by the missing ones (whole revolutions).
     if (periodic || c.min_steady_revolutions <= 0.0 || t_end >= t_cap - 1e-12) break;
-    const double missing = c.min_steady_revolutions - steady_revolutions_so_far();
+    const SteadyStateEstimate so_far = mass_flow_estimate();
+    const double missing = c.min_steady_revolutions - static_cast<double>(so_far.cycles - so_far.warmup_cycles);
     if (missing <= 0.0) break;
     t_end = std::min(t_cap, t_end + std::ceil(missing - 1e-9) * 60.0 / c.speed_rpm);
     ++result.extensions;
@@ -1192,18 +1201,10 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   run_progress.finish(run_detail);
 
   // --- steady state ----------------------------------------------------------------------------------------------
-  std::vector<double> flow, times;
-  for (const auto& s : result.samples) {
-    flow.push_back(s.mass_flow_kg_s);
-    times.push_back(s.time_s);
-  }
-  // Full conveyor: the discharge pulsates once per revolution (the flight end passing the outlet), so batches are
-  // whole revolutions (cycle means, conveyor_statistics.hpp); the periodic slice has no such forcing at its
-  // flux average and keeps MSER-5 + batch means of the samples.
   result.revolution_period_s = 60.0 / c.speed_rpm;
   const double period = result.revolution_period_s;
-  result.mass_flow = periodic ? steady_state_mean(flow, times, c.batches, c.confidence)
-                              : cycle_steady_state_mean(flow, times, t0, period, c.batches, c.confidence);
+  result.mass_flow = mass_flow_estimate();
+  const std::vector<double> times = series(sample_time);
   result.mass_flow_kg_s = result.mass_flow.estimate.mean;
   result.mass_flow_ci_kg_s = result.mass_flow.estimate.half_width;
   result.steady_start_s = result.mass_flow.steady_start_time_s;
@@ -1211,9 +1212,8 @@ ConveyorResult run_conveyor(const ConveyorCase& c, const ConveyorObserver& obser
   auto steady = [&](auto member) {
     SteadyValue out;
     if (!periodic) {
-      std::vector<double> all;
-      for (const auto& sample : result.samples) all.push_back(member(sample));
-      const auto e = cycle_batch_means(all, times, t0, period, result.mass_flow.warmup_cycles, c.batches, c.confidence);
+      const auto e =
+          cycle_batch_means(series(member), times, t0, period, result.mass_flow.warmup_cycles, c.batches, c.confidence);
       out.mean = e.mean;
       out.ci_half_width = e.half_width;
       return out;

@@ -214,16 +214,22 @@ void Simulation::prepare() {
     }
   }
   if (settings_.skin_m == 0.0) settings_.skin_m = 0.3 * r_max;
-  // Walls whose surface never moves (Wall::surface_fixed) are searched only near the particles that were within
-  // reach at the last list build (wall_search_mask_; the first 32 walls); every other wall for all particles.
-  static_wall_.assign(walls_.size(), 0);
-  all_walls_static_ = true;
+  // Walls with a bounded surface speed (fixed ones, the turning screw: Wall::surface_speed_bound_m_s) are searched
+  // only near the particles that were within reach at the last list build (wall_search_mask_; the first 32 walls);
+  // every other wall for all particles. Their bounding boxes never change: taken once, here.
+  masked_wall_.assign(walls_.size(), 0);
+  wall_box_lo_.assign(walls_.size(), Vec3{});
+  wall_box_hi_.assign(walls_.size(), Vec3{});
+  wall_boxed_.assign(walls_.size(), 0);
+  all_walls_masked_ = true;
   masked_wall_speed_m_s_ = 0.0;
   for (std::size_t wi = 0; wi < walls_.size(); ++wi) {
     const double speed = walls_[wi]->surface_speed_bound_m_s();
-    static_wall_[wi] = (wi < 32 && std::isfinite(speed)) ? 1 : 0;
-    all_walls_static_ = all_walls_static_ && static_wall_[wi] != 0;
-    if (static_wall_[wi]) masked_wall_speed_m_s_ = std::max(masked_wall_speed_m_s_, speed);
+    masked_wall_[wi] = (wi < 32 && std::isfinite(speed)) ? 1 : 0;
+    all_walls_masked_ = all_walls_masked_ && masked_wall_[wi] != 0;
+    if (!masked_wall_[wi]) continue;
+    masked_wall_speed_m_s_ = std::max(masked_wall_speed_m_s_, speed);
+    wall_boxed_[wi] = walls_[wi]->bounding_box(wall_box_lo_[wi], wall_box_hi_[wi]) ? 1 : 0;
   }
   wall_slot_key_.resize(n * wall_slots, 0);
   wall_slot_history_.resize(n * wall_slots);
@@ -471,11 +477,6 @@ void Simulation::build_wall_masks() {
   wall_mask_time_s_ = time_;
   // A masked wall with a bounding box is not queried for a sphere farther than its reach from the box.
   const std::size_t masked = std::min<std::size_t>(wall_count, 32);
-  std::vector<Vec3> box_lo(masked), box_hi(masked);
-  std::vector<unsigned char> boxed(masked, 0);
-  for (std::size_t wi = 0; wi < masked; ++wi) {
-    if (static_wall_[wi]) boxed[wi] = walls_[wi]->bounding_box(box_lo[wi], box_hi[wi]) ? 1 : 0;
-  }
   const bool parallel = n >= settings_.parallel_threshold && step_threads() > 1;
   const auto loop_count = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel num_threads(step_threads()) if (parallel)
@@ -488,9 +489,9 @@ void Simulation::build_wall_masks() {
       const double margin = particles_.radius_m[i] + reach;
       std::uint32_t mask = 0;
       for (std::size_t wi = 0; wi < masked; ++wi) {
-        if (!static_wall_[wi]) continue;
-        if (boxed[wi]) {
-          const Vec3 &lo = box_lo[wi], &hi = box_hi[wi];
+        if (!masked_wall_[wi]) continue;
+        if (wall_boxed_[wi]) {
+          const Vec3 &lo = wall_box_lo_[wi], &hi = wall_box_hi_[wi];
           if (x.x < lo.x - margin || x.x > hi.x + margin || x.y < lo.y - margin || x.y > hi.y + margin ||
               x.z < lo.z - margin || x.z > hi.z + margin)
             continue;
@@ -506,7 +507,7 @@ void Simulation::build_wall_masks() {
       for (int s = 0; s < wall_slots; ++s) {
         if (keys[s] == 0U) continue;
         const std::size_t wi = keys[s] >> 16;
-        if (wi < masked && static_wall_[wi] && !(mask & (1U << wi))) {
+        if (wi < masked && masked_wall_[wi] && !(mask & (1U << wi))) {
           keys[s] = 0U;
           wall_slot_history_[i * wall_slots + s] = ContactHistory{};
         }
@@ -741,7 +742,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
   // Some wall may move, or the masks are not of this particle set: every particle is searched (against every
   // wall that the mask does not rule out).
   const bool masks_valid = wall_search_mask_.size() == n;
-  const bool search_all = !all_walls_static_ || !masks_valid;
+  const bool search_all = !all_walls_masked_ || !masks_valid;
   const std::uint32_t* search_mask = wall_search_mask_.data();
   const std::uint32_t* near_wall = near_wall_particles_.data();
   const ForceBlocks& blocks = blocks_;
@@ -1150,7 +1151,7 @@ std::size_t Simulation::force_pass(double history_dt_s, bool kick_half_step, boo
           Vec3 f = force[i], t = torque[i];
           unsigned seen = 0;
           for (std::size_t wi = 0; wi < wall_count; ++wi) {
-            if (wi < 32 && static_wall_[wi] && !(mask & (1U << wi))) continue;  // out of reach until the next build
+            if (wi < 32 && masked_wall_[wi] && !(mask & (1U << wi))) continue;  // out of reach until the next build
             buffer.clear();
             walls_[wi]->find_contacts(x[i], radius[i], wall_range, buffer);
             const PairModel& model = pair_models_[pair_index(material[i], walls_[wi]->material_id())];

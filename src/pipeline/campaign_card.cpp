@@ -224,17 +224,12 @@ CampaignCard parse_campaign_card(const std::string& text, const std::string& sou
   c.verification_replicates = static_cast<int>(v.integer("replicates"));
   if (!v.string("case").empty()) c.verification_case = model_file(source, v.string("case"));
   c.verification_run_length = {v.real("warmup_revolutions"), v.real("steady_revolutions"), v.real("max_revolutions")};
-  if (c.verification_run_length.max_revolutions > 0.0 &&
-      c.verification_run_length.max_revolutions <
-          c.verification_run_length.warmup_revolutions + c.verification_run_length.steady_revolutions) {
-    throw InputError(
-        source + ": [verification] max_revolutions",
-        format_value(c.verification_run_length.max_revolutions) +
-            " is fewer than warmup_revolutions + "
-            "steady_revolutions (" +
-            format_value(c.verification_run_length.warmup_revolutions + c.verification_run_length.steady_revolutions) +
-            ")",
-        "give 0 (no extension) or at least warmup_revolutions + steady_revolutions");
+  const double planned = c.verification_run_length.warmup_revolutions + c.verification_run_length.steady_revolutions;
+  if (c.verification_run_length.max_revolutions > 0.0 && c.verification_run_length.max_revolutions < planned) {
+    throw InputError(source + ": [verification] max_revolutions",
+                     format_value(c.verification_run_length.max_revolutions) +
+                         " is fewer than warmup_revolutions + steady_revolutions (" + format_value(planned) + ")",
+                     "give 0 (no extension) or at least warmup_revolutions + steady_revolutions");
   }
   const auto& w = root.table("speed_sweep");
   c.sweep_run_length = {w.real("warmup_revolutions"), w.real("steady_revolutions")};

@@ -49,6 +49,16 @@ ConveyorCase tiny_full() {
   return c;
 }
 
+// run_conveyor refuses the case with an InputError whose message names `key`.
+void expect_refused_naming(const ConveyorCase& c, const std::string& key) {
+  try {
+    run_conveyor(c);
+    FAIL() << "expected InputError naming " << key;
+  } catch (const auger::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 
 TEST(Conveyor, PeriodicSliceConveysWhereTheHandAndSensePredict) {
@@ -151,28 +161,13 @@ TEST(Conveyor, FullConveyorRunGoesOnUntilItHasTheSteadyRevolutionsAsked) {
 TEST(Conveyor, BadCasesAreRejectedWithTheKey) {
   ConveyorCase c = tiny_periodic(1, Handedness::Right);
   c.tube_inner_diameter_m = 0.1;
-  try {
-    run_conveyor(c);
-    FAIL() << "expected InputError";
-  } catch (const auger::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("tube.inner_diameter_m"), std::string::npos) << e.what();
-  }
+  expect_refused_naming(c, "tube.inner_diameter_m");
   c = tiny_periodic(1, Handedness::Right);
   c.min_steady_revolutions = 4;  // the extension counts the full conveyor's revolutions only
-  try {
-    run_conveyor(c);
-    FAIL() << "expected InputError";
-  } catch (const auger::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("run.min_steady_revolutions"), std::string::npos) << e.what();
-  }
+  expect_refused_naming(c, "run.min_steady_revolutions");
   c = tiny_full();
   c.max_duration_s = 0.5 * c.duration_s;
-  try {
-    run_conveyor(c);
-    FAIL() << "expected InputError";
-  } catch (const auger::InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("run.max_duration_s"), std::string::npos) << e.what();
-  }
+  expect_refused_naming(c, "run.max_duration_s");
   c = tiny_periodic(1, Handedness::Right);
   c.fill_level = 1.6;
   EXPECT_THROW(run_conveyor(c), auger::InputError);

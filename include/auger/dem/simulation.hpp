@@ -254,15 +254,17 @@ class Simulation {
   /// are added in order: the wall loads do not depend on the thread count or on the measured block bounds.
   static constexpr std::size_t wall_load_chunk = 16;
   std::vector<WallLoad> chunk_wall_loads_;
-  /// Near-wall mask, rebuilt with the list: walls with a bounded surface speed (static_wall_, the first 32: fixed
+  /// Near-wall mask, rebuilt with the list: walls with a bounded surface speed (masked_wall_, the first 32: fixed
   /// walls and the turning screw, Wall::surface_speed_bound_m_s) are searched for particle i only where bit w of
   /// wall_search_mask_[i] is set, i.e. where the wall lay within R + range + skin of the centre at the list build
   /// (a centre moves less than skin/2 before the next one, and a moving surface less than skin/2: advance()
   /// rebuilds when masked_wall_speed_m_s_ · (t − wall_mask_time_s_) reaches it). Other walls are searched for every
   /// particle. near_wall_particles_: the particles with any bit set.
-  std::vector<unsigned char> static_wall_;
-  bool all_walls_static_ = true;
+  std::vector<unsigned char> masked_wall_;
+  bool all_walls_masked_ = true;
   double masked_wall_speed_m_s_ = 0.0;  // largest surface speed bound of the masked walls
+  std::vector<Vec3> wall_box_lo_, wall_box_hi_;  // Wall::bounding_box of each masked wall that has one
+  std::vector<unsigned char> wall_boxed_;
   double wall_mask_time_s_ = 0.0;       // time of the walls' configuration the masks were built on
   std::vector<std::uint32_t> wall_search_mask_;
   std::vector<std::uint32_t> near_wall_particles_;
